@@ -6,6 +6,7 @@
 
 #include "aero_sysid/arx.hpp"
 #include "aero_sysid/narx.hpp"
+#include "aero_sysid/normalwash_arx.hpp"
 #include "aero_sysid/poly_narx.hpp"
 #include "aero_sysid/rfa.hpp"
 #include "aero_sysid/volterra.hpp"
@@ -58,6 +59,17 @@ void write_sample(core::h5::File& f, const std::string& type, const DiscreteRom&
   f.attr("/", "input_derivatives", static_cast<long long>(s.input_derivatives));
 }
 
+// An ARX's orders, feed-through, structure and A, B under `group` (/arx, /normalwash_arx).
+void write_arx_group(core::h5::File& f, const std::string& group, const ArxRom& a) {
+  f.create_group(group);
+  f.attr(group, "na", static_cast<long long>(a.na()));
+  f.attr(group, "nb", static_cast<long long>(a.nb()));
+  f.attr(group, "feedthrough", static_cast<long long>(a.has_feedthrough()));
+  f.attr(group, "structure", a.structure() == ArxStructure::Diagonal ? "diagonal" : "full");
+  if (a.na() > 0) f.write(group + "/A", stack(a.A()));
+  f.write(group + "/B", stack(a.B()));
+}
+
 }  // namespace
 
 std::string aero_rom_type(const AeroRom& rom) {
@@ -66,6 +78,7 @@ std::string aero_rom_type(const AeroRom& rom) {
   if (dynamic_cast<const VolterraRom*>(&rom)) return "volterra";
   if (dynamic_cast<const RfaRom*>(&rom)) return "rfa";
   if (dynamic_cast<const PolyNarxRom*>(&rom)) return "poly_narx";
+  if (dynamic_cast<const NormalwashArxRom*>(&rom)) return "normalwash_arx";
   return "";
 }
 
@@ -73,13 +86,20 @@ void write_aero_rom(const std::string& path, const AeroRom& rom, const std::stri
   auto f = core::h5::File::create(path);
   if (const auto* a = dynamic_cast<const ArxRom*>(&rom)) {
     write_sample(f, "arx", *a, training);
-    f.create_group("/arx");
-    f.attr("/arx", "na", static_cast<long long>(a->na()));
-    f.attr("/arx", "nb", static_cast<long long>(a->nb()));
-    f.attr("/arx", "feedthrough", static_cast<long long>(a->has_feedthrough()));
-    f.attr("/arx", "structure", a->structure() == ArxStructure::Diagonal ? "diagonal" : "full");
-    if (a->na() > 0) f.write("/arx/A", stack(a->A()));
-    f.write("/arx/B", stack(a->B()));
+    write_arx_group(f, "/arx", *a);
+  } else if (const auto* nw = dynamic_cast<const NormalwashArxRom*>(&rom)) {
+    write_sample(f, "normalwash_arx", *nw, training);
+    const std::string g = "/normalwash_arx";
+    write_arx_group(f, g, nw->feature_arx());
+    const core::SurfaceKinematics& k = nw->kinematics();
+    f.attr(g, "basis_size", static_cast<long long>(nw->basis_size()));
+    f.attr(g, "n_panels", static_cast<long long>(k.n_panels()));
+    f.write(g + "/basis", nw->basis());
+    f.write(g + "/diagonal1", k.diagonal1);
+    f.write(g + "/diagonal2", k.diagonal2);
+    f.write(g + "/diagonal1_modes", k.diagonal1_modes);
+    f.write(g + "/diagonal2_modes", k.diagonal2_modes);
+    f.write(g + "/collocation_modes", k.collocation_modes);
   } else if (const auto* n = dynamic_cast<const NarxRom*>(&rom)) {
     write_sample(f, "narx", *n, training);
     f.create_group("/narx");
@@ -133,7 +153,8 @@ void write_aero_rom(const std::string& path, const AeroRom& rom, const std::stri
     f.write("/rfa/D2", ss.D2);
     if (!r->lags().empty()) f.write("/rfa/C", ss.C);
   } else {
-    throw InputError("write_aero_rom: `" + rom.name() + "` is not an ARX, NARX, polynomial NARX, Volterra or RFA ROM of aero_sysid");
+    throw InputError("write_aero_rom: `" + rom.name() +
+                     "` is not an ARX, NARX, polynomial NARX, normalwash ARX, Volterra or RFA ROM of aero_sysid");
   }
   f.commit();
 }
@@ -197,21 +218,41 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       return std::make_unique<RfaRom>(ss, lags, info.mode_labels);
     }
     info.time_base = time_base_from_string(base);
-    if (type == "arx") {
-      const int na = size_attr(f, "/arx", "na", where), nb = size_attr(f, "/arx", "nb", where);
-      const bool ft = f.attr_int("/arx", "feedthrough") != 0;
-      const std::string st = f.attr_string("/arx", "structure");
-      if (st != "diagonal" && st != "full") throw InputError(where + ": /arx structure must be diagonal or full, got " + st);
-      const Eigen::MatrixXd B = f.read_matrix("/arx/B");
-      need(B, static_cast<Eigen::Index>(nb + 1) * no, nu, "/arx/B");
+    // An ARX group (write_arx_group) with `n_in` input columns.
+    auto read_arx_group = [&](const std::string& g, const SampleInfo& si, Eigen::Index n_in) {
+      const int na = size_attr(f, g, "na", where), nb = size_attr(f, g, "nb", where);
+      const bool ft = f.attr_int(g, "feedthrough") != 0;
+      const std::string st = f.attr_string(g, "structure");
+      if (st != "diagonal" && st != "full") throw InputError(where + ": " + g + " structure must be diagonal or full, got " + st);
+      const Eigen::MatrixXd B = f.read_matrix(g + "/B");
+      need(B, static_cast<Eigen::Index>(nb + 1) * no, n_in, (g + "/B").c_str());
       std::vector<Eigen::MatrixXd> A;
       if (na > 0) {
-        const Eigen::MatrixXd As = f.read_matrix("/arx/A");
-        need(As, static_cast<Eigen::Index>(na) * no, no, "/arx/A");
-        A = unstack(As, no, where + " /arx/A");
+        const Eigen::MatrixXd As = f.read_matrix(g + "/A");
+        need(As, static_cast<Eigen::Index>(na) * no, no, (g + "/A").c_str());
+        A = unstack(As, no, where + " " + g + "/A");
       }
-      return std::make_unique<ArxRom>(info, A, unstack(B, no, where + " /arx/B"), ft,
-                                      st == "diagonal" ? ArxStructure::Diagonal : ArxStructure::Full);
+      return ArxRom(si, A, unstack(B, no, where + " " + g + "/B"), ft, st == "diagonal" ? ArxStructure::Diagonal : ArxStructure::Full);
+    };
+    if (type == "arx") return std::make_unique<ArxRom>(read_arx_group("/arx", info, nu));
+    if (type == "normalwash_arx") {
+      const std::string g = "/normalwash_arx";
+      const int r = size_attr(f, g, "basis_size", where, 1), np = size_attr(f, g, "n_panels", where, 1);
+      core::SurfaceKinematics k;
+      k.semichord = info.semichord;
+      k.diagonal1 = f.read_matrix(g + "/diagonal1");
+      k.diagonal2 = f.read_matrix(g + "/diagonal2");
+      k.diagonal1_modes = f.read_matrix(g + "/diagonal1_modes");
+      k.diagonal2_modes = f.read_matrix(g + "/diagonal2_modes");
+      k.collocation_modes = f.read_matrix(g + "/collocation_modes");
+      need(k.diagonal1, np, 3, "/normalwash_arx/diagonal1");
+      need(k.diagonal1_modes, 3 * static_cast<Eigen::Index>(np), ni, "/normalwash_arx/diagonal1_modes");
+      const Eigen::MatrixXd P = f.read_matrix(g + "/basis");
+      need(P, np, r, "/normalwash_arx/basis");
+      SampleInfo fi = info;  // the feature ARX's inputs are the r basis coordinates
+      fi.input_derivatives = 0;
+      fi.mode_labels.clear();
+      return std::make_unique<NormalwashArxRom>(info, std::move(k), P, read_arx_group(g, fi, r));
     }
     if (type == "narx") {
       return std::make_unique<NarxRom>(info, size_attr(f, "/narx", "na", where),
@@ -271,8 +312,8 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
     if (msg.find(path) != std::string::npos) throw;
     throw InputError(where + ": " + msg);
   }
-  throw InputError(where + ": unknown ROM type `" + type + "` (expected arx, narx, poly_narx, volterra or rfa)" +
-                   core::did_you_mean(type, {"arx", "narx", "poly_narx", "volterra", "rfa"}));
+  throw InputError(where + ": unknown ROM type `" + type + "` (expected arx, narx, poly_narx, normalwash_arx, volterra or rfa)" +
+                   core::did_you_mean(type, {"arx", "narx", "poly_narx", "normalwash_arx", "volterra", "rfa"}));
 }
 
 }  // namespace aerorom::sysid

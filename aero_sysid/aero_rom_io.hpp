@@ -4,7 +4,7 @@
 //
 // root attributes (every type)
 //   format = "aerorom.aero_rom", version = 1
-//   type        "arx" | "narx" | "poly_narx" | "volterra" | "rfa"
+//   type        "arx" | "narx" | "poly_narx" | "normalwash_arx" | "volterra" | "rfa"
 //   name        human-readable model name, e.g. "ARX(na=2, nb=4)"
 //   n_inputs    number of modes (input q), n_outputs number of GAF outputs
 //   time_base   "reduced" (step in Δs = UΔt/b) | "physical" (step in s) | "continuous" (rfa)
@@ -31,6 +31,15 @@
 //   /poly_narx/exponents [n_mon, n_sel]  exponent of each selected column in each monomial
 //                 (integers 0..7, each row's degree 2..7; inputs: integers, checked on reading)
 //   /poly_narx/C [n_out, (L+1)·n_mon]  column j·n_mon + m ↔ φ_m(u_{k−j})
+// type = normalwash_arx (normalwash_arx.hpp: ξ = Pᵀ (w(q, q') − w(0, 0)), an ARX in ξ;
+//   time_base "reduced", input_derivatives 1)
+//   /normalwash_arx attributes: na, nb, feedthrough (0|1), structure, basis_size (r), n_panels
+//   /normalwash_arx/A [na·n_out, n_out], /normalwash_arx/B [(nb+1)·n_out, r]   as /arx/A, /arx/B, in ξ
+//   /normalwash_arx/basis [n_panels, r]   orthonormal POD basis P of the panels' normalwash
+//   /normalwash_arx/diagonal1, /diagonal2 [n_panels, 3]   reference panel diagonals [m] (global axes)
+//   /normalwash_arx/diagonal1_modes, /diagonal2_modes, /collocation_modes [3·n_panels, n_inputs]
+//                 their change per unit q (row 3p + axis); the kinematics' b is `semichord`
+//                 (core/surface_kinematics.hpp)
 // type = volterra (volterra.hpp, Laguerre basis)
 //   /volterra attributes: order (1|2), pole, n_basis (L), quadratic_basis (L2), direct_lags (nd)
 //   /volterra/C1 [n_out, n_in·L], /volterra/C2 [n_out, n2(n2+1)/2] with n2 = n_in·L2 (order 2 only),
@@ -47,7 +56,7 @@
 
 namespace aerorom::sysid {
 
-// Writes any ROM of this module (ArxRom, NarxRom, PolyNarxRom, VolterraRom, RfaRom) atomically;
+// Writes any ROM of this module (ArxRom, NarxRom, PolyNarxRom, NormalwashArxRom, VolterraRom, RfaRom) atomically;
 // InputError for another AeroRom type. `training` goes to the `training` attribute.
 void write_aero_rom(const std::string& path, const AeroRom& rom, const std::string& training = "");
 // Reads the file back into the matching ROM class. InputError naming the file for a wrong

@@ -61,6 +61,7 @@ class ArxRom : public DiscreteRom {
   std::vector<Eigen::MatrixXd> markov_parameters(int n) const;
 
  protected:
+  friend class NormalwashArxRom;  // steps an ARX on its features (normalwash_arx.hpp)
   void reset_state() override;
   Eigen::VectorXd predict(const Eigen::VectorXd& u) const override;
   void commit(const Eigen::VectorXd& u, const Eigen::VectorXd& y) override;

@@ -196,6 +196,26 @@ UvlmSolver::UvlmSolver(UvlmLattice lattice, const UvlmOptions& options, std::vec
   dx_ = 2 * lat_.reference_semichord / lat_.M;
 }
 
+core::SurfaceKinematics UvlmSolver::surface_kinematics() const {
+  const int M = lat_.M, N = lat_.N, n = M * N, nm = n_modes();
+  core::SurfaceKinematics k;
+  k.diagonal1.resize(n, 3);
+  k.diagonal2.resize(n, 3);
+  k.diagonal1_modes.resize(3 * n, nm);
+  k.diagonal2_modes.resize(3 * n, nm);
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < N; ++j) {
+      const int p = i * N + j, a = idx(i, j), b = idx(i, j + 1), c = idx(i + 1, j + 1), d = idx(i + 1, j);
+      k.diagonal1.row(p) = lat_.points.row(c) - lat_.points.row(a);
+      k.diagonal2.row(p) = lat_.points.row(b) - lat_.points.row(d);
+      k.diagonal1_modes.middleRows(3 * p, 3) = lat_.modes.middleRows(3 * c, 3) - lat_.modes.middleRows(3 * a, 3);
+      k.diagonal2_modes.middleRows(3 * p, 3) = lat_.modes.middleRows(3 * b, 3) - lat_.modes.middleRows(3 * d, 3);
+    }
+  k.collocation_modes = colloc_modes_;
+  k.semichord = lat_.reference_semichord;
+  return k;
+}
+
 std::vector<std::string> UvlmSolver::mode_labels() const {
   if (!labels_.empty()) return labels_;
   std::vector<std::string> l;

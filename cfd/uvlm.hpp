@@ -43,6 +43,7 @@
 
 #include "cfd/aero_solver.hpp"
 #include "cfd/strip_theory.hpp"
+#include "core/surface_kinematics.hpp"
 #include "structure/modal_basis.hpp"
 
 namespace aerorom::cfd {
@@ -104,6 +105,13 @@ class UvlmSolver : public AeroSolver {
   // incompressible model. The first call builds the influence matrices (cached, shared by
   // clones; thread-safe). Deforming surface: nullopt (use cfd::harmonic_gaf).
   std::optional<Eigen::MatrixXcd> gaf_matrix(double k, const core::FlightCondition& fc) const override;
+
+  // The fixed-surface boundary condition's kinematics (core/surface_kinematics.hpp): panel
+  // diagonals (c − a, b − d of the corners above) and collocation points moving with the modes,
+  // so that UvlmSolver's right-hand side per unit U before the wake term is exactly
+  // SurfaceKinematics::normalwash(q, q'), panel order i N + j. Input map of the normalwash ARX
+  // (aero_sysid/normalwash_arx.hpp).
+  core::SurfaceKinematics surface_kinematics() const;
 
   const UvlmLattice& lattice() const { return lat_; }
   const UvlmOptions& options() const { return opt_; }

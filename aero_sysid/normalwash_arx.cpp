@@ -1,0 +1,181 @@
+#include "aero_sysid/normalwash_arx.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "core/checks.hpp"
+#include "core/error.hpp"
+
+namespace aerorom::sysid {
+
+using core::InputError;
+
+namespace {
+
+SampleInfo checked_info(SampleInfo info, const core::SurfaceKinematics& kin) {
+  if (info.time_base != TimeBase::Reduced)
+    throw InputError("normalwash ARX: needs the reduced time base (its input map uses q' = (b/U) q̇)");
+  if (info.input_derivatives != 1)
+    throw InputError(fmt::format("normalwash ARX: needs inputs u = [q; q'] (input_derivatives 1), got input_derivatives {}; "
+                                 "train with --derivatives 1",
+                                 info.input_derivatives));
+  kin.validate();
+  return info;
+}
+
+Eigen::VectorXd rest_normalwash(const core::SurfaceKinematics& kin) {
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(kin.n_modes());
+  return kin.normalwash(z, z);
+}
+
+}  // namespace
+
+NormalwashArxRom::NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features)
+    : DiscreteRom(checked_info(std::move(info), kinematics), 2 * kinematics.n_modes(), features.n_outputs()),
+      kin_(std::move(kinematics)), P_(std::move(basis)), arx_(std::move(features)) {
+  core::require_size(P_.rows(), kin_.n_panels(), "normalwash ARX: basis rows (one per panel)");
+  if (P_.cols() == 0) throw InputError("normalwash ARX: empty normalwash basis");
+  core::require_finite(P_, "normalwash ARX: basis");
+  core::require_size(arx_.n_inputs(), P_.cols(), "normalwash ARX: inputs of the feature ARX (one per basis vector)");
+  const double orth = (P_.transpose() * P_ - Eigen::MatrixXd::Identity(P_.cols(), P_.cols())).cwiseAbs().maxCoeff();
+  if (!(orth < 1e-8))
+    throw InputError(fmt::format("normalwash ARX: basis columns are not orthonormal (|PᵀP − I| = {:.3g})", orth));
+  if (!info_.mode_labels.empty())
+    core::require_size(static_cast<Eigen::Index>(info_.mode_labels.size()), kin_.n_modes(), "normalwash ARX: mode labels");
+  w0_ = rest_normalwash(kin_);
+  reset_state();
+}
+
+std::string NormalwashArxRom::name() const {
+  return fmt::format("normalwash ARX(na={}, nb={}, r={})", arx_.na(), arx_.nb(), basis_size());
+}
+
+Eigen::VectorXd NormalwashArxRom::features(const Eigen::VectorXd& u) const {
+  core::require_size(u.size(), n_in_, "normalwash ARX: input [q; q']");
+  const int nm = kin_.n_modes();
+  return P_.transpose() * (kin_.normalwash(u.head(nm), u.tail(nm)) - w0_);
+}
+
+void NormalwashArxRom::reset_state() {
+  arx_.reset_state();
+  last_u_ = Eigen::VectorXd::Zero(n_in_);
+}
+
+Eigen::VectorXd NormalwashArxRom::predict(const Eigen::VectorXd& u) const {
+  last_u_ = u;
+  return arx_.predict(features(u));
+}
+
+void NormalwashArxRom::commit(const Eigen::VectorXd& u, const Eigen::VectorXd& y) {
+  last_u_ = u;
+  arx_.commit(features(u), y);
+}
+
+Eigen::MatrixXd NormalwashArxRom::direct_term() const {
+  const int nm = kin_.n_modes();
+  return arx_.direct_term() * (P_.transpose() * kin_.normalwash_jacobian(last_u_.head(nm), last_u_.tail(nm)));
+}
+
+ArxRom NormalwashArxRom::linear_part() const {
+  const int nm = kin_.n_modes();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(nm);
+  const Eigen::MatrixXd J0 = P_.transpose() * kin_.normalwash_jacobian(z, z);
+  std::vector<Eigen::MatrixXd> B;
+  for (const auto& b : arx_.B()) B.push_back(b * J0);
+  return ArxRom(info_, arx_.A(), std::move(B), arx_.has_feedthrough(), arx_.structure());
+}
+
+void NormalwashArxOptions::validate() const {
+  search.validate();
+  if (basis_size < 0 || basis_size > 100000)
+    throw InputError(fmt::format("normalwash ARX: basis size must be 0 (by tolerance) .. 100000, got {}", basis_size));
+  if (!(basis_tolerance > 0 && basis_tolerance < 1))
+    throw InputError(fmt::format("normalwash ARX: basis tolerance must be in (0, 1), got {}", basis_tolerance));
+}
+
+namespace {
+
+void check_modal_data(const DataSet& d, const core::SurfaceKinematics& kin, const char* what) {
+  if (d.sequences.empty()) return;
+  if (d.time_base != TimeBase::Reduced)
+    throw InputError(fmt::format("normalwash ARX: {} data must be in the reduced time base", what));
+  if (d.input_derivatives != 1)
+    throw InputError(fmt::format("normalwash ARX: {} data need inputs [q; q'] (input_derivatives 1), got {}", what,
+                                 d.input_derivatives));
+  if (d.n_modes() != kin.n_modes())
+    throw InputError(fmt::format("normalwash ARX: {} data have {} modes but the surface kinematics {}; use the flow model's "
+                                 "own modes",
+                                 what, d.n_modes(), kin.n_modes()));
+}
+
+// The normalwash w − w0 of every sample (rows stacked over the sequences).
+Eigen::MatrixXd normalwash_history(const Sequence& s, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0) {
+  const int nm = kin.n_modes();
+  Eigen::MatrixXd W(s.n_samples(), kin.n_panels());
+  for (int k = 0; k < s.n_samples(); ++k) {
+    const Eigen::VectorXd u = s.u.row(k).transpose();
+    W.row(k) = (kin.normalwash(u.head(nm), u.tail(nm)) - w0).transpose();
+  }
+  core::require_finite(W, "normalwash ARX: normalwash of record '" + s.name + "' (a collapsed panel)");
+  return W;
+}
+
+// The same records with the features ξ = Pᵀ (w − w0) as inputs.
+DataSet feature_data(const DataSet& d, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0, const Eigen::MatrixXd& P) {
+  DataSet f = d;
+  f.input_derivatives = 0;
+  f.mode_labels.clear();
+  for (int i = 0; i < P.cols(); ++i) f.mode_labels.push_back("xi" + std::to_string(i + 1));
+  for (auto& s : f.sequences) {
+    s.u = normalwash_history(s, kin, w0) * P;
+    s.du.resize(0, 0);
+    s.ddu.resize(0, 0);
+  }
+  return f;
+}
+
+}  // namespace
+
+NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validation, const core::SurfaceKinematics& kin,
+                                    const NormalwashArxOptions& o) {
+  o.validate();
+  kin.validate();
+  if (train.sequences.empty()) throw InputError("normalwash ARX: no training records");
+  check_modal_data(train, kin, "training");
+  check_modal_data(validation, kin, "validation");
+  const Eigen::VectorXd w0 = rest_normalwash(kin);
+  // POD of the training normalwash: eigen-decomposition of the panel Gram matrix WᵀW.
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kin.n_panels(), kin.n_panels());
+  for (const auto& s : train.sequences) {
+    const Eigen::MatrixXd W = normalwash_history(s, kin, w0);
+    G.noalias() += W.transpose() * W;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
+  const Eigen::VectorXd lam = es.eigenvalues().reverse().cwiseMax(0.0);
+  const double total = lam.sum();
+  if (!(total > 0)) throw InputError("normalwash ARX: the training records do not move the surface (zero normalwash)");
+  int r = o.basis_size;
+  if (r == 0) {
+    double kept = 0;
+    while (r < lam.size() && (total - kept) / total > o.basis_tolerance) kept += lam(r++);
+  }
+  if (r > lam.size())
+    throw InputError(fmt::format("normalwash ARX: basis size {} exceeds the {} panels", r, lam.size()));
+  NormalwashArxFit fit;
+  fit.singular_values = lam.cwiseSqrt();
+  fit.discarded_energy = (total - lam.head(r).sum()) / total;
+  const Eigen::MatrixXd P = es.eigenvectors().rowwise().reverse().leftCols(r);
+  const DataSet ft = feature_data(train, kin, w0, P), fv = feature_data(validation, kin, w0, P);
+  ArxOrderResult best = select_arx_order(ft, fv, o.search);
+  fit.candidates = std::move(best.candidates);
+  fit.summary = best.best.summary;
+  fit.train_one_step = best.best.train_one_step;
+  fit.validation = best.best.validation;
+  if (!best.best.rom) return fit;
+  fit.rom = std::make_shared<NormalwashArxRom>(SampleInfo::from(train), kin, P, *best.best.rom);
+  fit.summary.message = fmt::format("{}: POD basis of {} of {} panels' normalwash (discarded energy {:.2e}); {}", fit.rom->name(), r,
+                                    kin.n_panels(), fit.discarded_energy, fit.summary.message);
+  return fit;
+}
+
+}  // namespace aerorom::sysid

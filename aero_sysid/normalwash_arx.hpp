@@ -1,0 +1,90 @@
+#pragma once
+// Normalwash ARX: a Hammerstein aero ROM whose input nonlinearity is the exact kinematics of a
+// lifting surface and whose dynamics are an ARX identified from flow-model records:
+//
+//     ξ_k = Pᵀ (w(q_k, q'_k) − w(0, 0)),     y_k = Σ_{i=1..na} A_i y_{k−i} + Σ_{j=j0..nb} B_j ξ_{k−j}
+//
+// w = the panels' normalwash per unit U (core/surface_kinematics.hpp: the displaced normals,
+// a rational function of q, and the surface velocity), P (n_panels x r) an orthonormal POD
+// basis of w over the training records, u = [q; q'] in reduced time (q' = (b/U) q̇), y = Q per
+// unit q∞. Why: the fixed-surface UVLM (cfd/uvlm.hpp) is a linear system driven by w — its
+// influence matrices and wake positions do not move — so all its amplitude dependence sits in w
+// (and a small bilinear surface-velocity term of the loads); an ARX in ξ keeps the wake
+// dynamics linear and identified, and the nonlinearity exact, where monomials of q
+// (poly_narx.hpp) must approximate a rational function over the whole LCO range.
+// Linearisation about rest: the ARX with B_j Pᵀ ∂w/∂u(0) (`linear_part()`), so the linear
+// flutter point follows from the same model. Feed-through is exact for the coupling's Newton
+// iteration (direct_term = B_0 Pᵀ ∂w/∂u at the current input).
+#include <memory>
+#include <vector>
+
+#include "aero_sysid/arx.hpp"
+#include "core/status.hpp"
+#include "core/surface_kinematics.hpp"
+
+namespace aerorom::sysid {
+
+class NormalwashArxRom : public DiscreteRom {
+ public:
+  // info: reduced time base, input_derivatives = 1 (u = [q; q']); basis: n_panels x r,
+  // orthonormal columns; features: an ARX with r inputs (ξ) and the GAF outputs. InputError for
+  // mismatched sizes or another time base.
+  NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features);
+  std::string name() const override;
+  std::unique_ptr<core::AeroModel> clone() const override { return std::make_unique<NormalwashArxRom>(*this); }
+
+  Eigen::MatrixXd direct_term() const override;
+  int memory() const override { return arx_.memory(); }
+  std::optional<core::DiscreteStateSpace> linear_realization() const override { return linear_part().linear_realization(); }
+
+  // The linearisation about rest: an ARX in u = [q; q'].
+  ArxRom linear_part() const;
+  // ξ (r) of an input u = [q; q'].
+  Eigen::VectorXd features(const Eigen::VectorXd& u) const;
+
+  const core::SurfaceKinematics& kinematics() const { return kin_; }
+  const Eigen::MatrixXd& basis() const { return P_; }
+  const ArxRom& feature_arx() const { return arx_; }
+  int basis_size() const { return static_cast<int>(P_.cols()); }
+
+ protected:
+  void reset_state() override;
+  Eigen::VectorXd predict(const Eigen::VectorXd& u) const override;
+  void commit(const Eigen::VectorXd& u, const Eigen::VectorXd& y) override;
+
+ private:
+  core::SurfaceKinematics kin_;
+  Eigen::MatrixXd P_;
+  Eigen::VectorXd w0_;  // normalwash at rest
+  ArxRom arx_;
+  mutable Eigen::VectorXd last_u_;  // input of the last predict()/commit(), for direct_term()
+};
+
+struct NormalwashArxOptions {
+  // ARX orders and ridge (a single candidate when na_min = na_max, nb_min = nb_max and one ridge),
+  // chosen by free-run NRMSE on the validation records (or AIC); base: feed-through, structure.
+  ArxOrderSearch search;
+  // POD basis size r; 0: the smallest r whose discarded share of the training normalwash's
+  // energy (Σ of the squared singular values left out / total) is <= basis_tolerance.
+  int basis_size = 0;
+  double basis_tolerance = 1e-8;
+  void validate() const;  // InputError naming the bad option
+};
+
+struct NormalwashArxFit {
+  std::shared_ptr<NormalwashArxRom> rom;
+  core::Summary summary;                     // Failed: no stable ARX candidate
+  std::vector<ChannelError> train_one_step;  // one-step-ahead on the training data
+  std::vector<ChannelError> validation;      // free run on the validation records
+  std::vector<ArxOrderCandidate> candidates;
+  double discarded_energy = 0;               // share of the training normalwash energy outside the basis
+  Eigen::VectorXd singular_values;           // of the training normalwash snapshots (all panels)
+};
+
+// Fit from records in reduced time with inputs [q; q'] (with_derivative_inputs(data, 1)) whose
+// modes match `kinematics`. InputError for another time base or input layout, a mode-count
+// mismatch, bad options or unexcited data (message names the cause).
+NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validation, const core::SurfaceKinematics& kinematics,
+                                    const NormalwashArxOptions& options);
+
+}  // namespace aerorom::sysid

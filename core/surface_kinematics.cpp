@@ -1,0 +1,78 @@
+#include "core/surface_kinematics.hpp"
+
+#include <string>
+
+#include "core/checks.hpp"
+
+namespace aerorom::core {
+namespace {
+using Vec3 = Eigen::Vector3d;
+using Block3 = Eigen::Block<const Eigen::MatrixXd, 3, Eigen::Dynamic>;
+
+Block3 rows3(const Eigen::MatrixXd& m, int p) { return m.block<3, Eigen::Dynamic>(3 * p, 0, 3, m.cols()); }
+}  // namespace
+
+void SurfaceKinematics::validate() const {
+  const Eigen::Index n = diagonal1.rows(), nm = diagonal1_modes.cols();
+  if (n == 0) throw InputError("surface kinematics: no panels");
+  require_size(diagonal1.cols(), 3, "surface kinematics: diagonal1 columns");
+  require_size(diagonal2.rows(), n, "surface kinematics: diagonal2 rows (one per panel)");
+  require_size(diagonal2.cols(), 3, "surface kinematics: diagonal2 columns");
+  for (const auto* m : {&diagonal1_modes, &diagonal2_modes, &collocation_modes}) {
+    require_size(m->rows(), 3 * n, "surface kinematics: mode matrix rows (3 per panel)");
+    require_size(m->cols(), nm, "surface kinematics: mode matrix columns (one per mode)");
+  }
+  require_finite(diagonal1, "surface kinematics: diagonal1");
+  require_finite(diagonal2, "surface kinematics: diagonal2");
+  require_finite(diagonal1_modes, "surface kinematics: diagonal1_modes");
+  require_finite(diagonal2_modes, "surface kinematics: diagonal2_modes");
+  require_finite(collocation_modes, "surface kinematics: collocation_modes");
+  if (!(semichord > 0) || !std::isfinite(semichord))
+    throw InputError("surface kinematics: semichord must be finite and > 0 m");
+  for (Eigen::Index p = 0; p < n; ++p) {
+    const Vec3 d1 = diagonal1.row(p), d2 = diagonal2.row(p);
+    if (!(d1.cross(d2).norm() > 1e-14 * (d1.squaredNorm() + d2.squaredNorm())))
+      throw InputError("surface kinematics: reference panel " + std::to_string(p) +
+                       " has parallel or zero diagonals (no normal); check the lattice");
+  }
+}
+
+Eigen::VectorXd SurfaceKinematics::normalwash(const Eigen::VectorXd& q, const Eigen::VectorXd& qp) const {
+  require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
+  require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
+  const int n = n_panels();
+  Eigen::VectorXd w(n);
+  for (int p = 0; p < n; ++p) {
+    const Vec3 d1 = diagonal1.row(p).transpose() + rows3(diagonal1_modes, p) * q;
+    const Vec3 d2 = diagonal2.row(p).transpose() + rows3(diagonal2_modes, p) * q;
+    const Vec3 v = d1.cross(d2);
+    const Vec3 rel = Vec3::UnitX() - rows3(collocation_modes, p) * qp / semichord;
+    w(p) = -rel.dot(v) / v.norm();  // a collapsed panel gives NaN: the coupling reports it as non-finite
+  }
+  return w;
+}
+
+Eigen::MatrixXd SurfaceKinematics::normalwash_jacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp) const {
+  require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
+  require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
+  const int n = n_panels(), nm = n_modes();
+  Eigen::MatrixXd J(n, 2 * nm);
+  for (int p = 0; p < n; ++p) {
+    const Vec3 d1 = diagonal1.row(p).transpose() + rows3(diagonal1_modes, p) * q;
+    const Vec3 d2 = diagonal2.row(p).transpose() + rows3(diagonal2_modes, p) * q;
+    const Vec3 v = d1.cross(d2);
+    const double len = v.norm();
+    const Vec3 nrm = v / len;
+    const Vec3 rel = Vec3::UnitX() - rows3(collocation_modes, p) * qp / semichord;
+    // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2; w = −rel · n.
+    const Vec3 g = -(rel - nrm * nrm.dot(rel)) / len;  // ∂w/∂v
+    for (int m = 0; m < nm; ++m) {
+      const Vec3 dv = Vec3(rows3(diagonal1_modes, p).col(m)).cross(d2) + d1.cross(Vec3(rows3(diagonal2_modes, p).col(m)));
+      J(p, m) = g.dot(dv);
+      J(p, nm + m) = nrm.dot(Vec3(rows3(collocation_modes, p).col(m))) / semichord;
+    }
+  }
+  return J;
+}
+
+}  // namespace aerorom::core
