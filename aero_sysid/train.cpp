@@ -15,8 +15,9 @@ RomType rom_type_from_string(const std::string& s) {
   if (s == "volterra") return RomType::Volterra;
   if (s == "rfa") return RomType::Rfa;
   if (s == "poly_narx") return RomType::PolyNarx;
-  throw InputError("unknown ROM model `" + s + "`: use arx, narx, poly_narx, volterra or rfa" +
-                   core::did_you_mean(s, {"arx", "narx", "poly_narx", "volterra", "rfa"}));
+  if (s == "normalwash_arx") return RomType::NormalwashArx;
+  throw InputError("unknown ROM model `" + s + "`: use arx, narx, poly_narx, normalwash_arx, volterra or rfa" +
+                   core::did_you_mean(s, {"arx", "narx", "poly_narx", "normalwash_arx", "volterra", "rfa"}));
 }
 
 const char* to_string(RomType t) {
@@ -26,6 +27,7 @@ const char* to_string(RomType t) {
     case RomType::Volterra: return "volterra";
     case RomType::Rfa: return "rfa";
     case RomType::PolyNarx: return "poly_narx";
+    case RomType::NormalwashArx: return "normalwash_arx";
   }
   return "?";
 }
@@ -45,6 +47,16 @@ void TrainOptions::validate() const {
       poly_narx.validate();
       if (poly_narx.linear_records > 0) fixed_orders ? arx.validate() : arx_search.validate();
       break;
+    case RomType::NormalwashArx:
+      fixed_orders ? arx.validate() : arx_search.validate();
+      normalwash_arx.validate();
+      if (!surface)
+        throw InputError("train normalwash_arx: needs the flow model's surface kinematics (a fixed-surface UVLM: `aerorom train "
+                         "--model normalwash_arx --flow FLOW.yaml`)");
+      surface->validate();
+      if (input_derivatives == 2)
+        throw InputError("train normalwash_arx: its inputs are [q; q'] (--derivatives 1, the default for this model); q'' is not used");
+      break;
   }
 }
 
@@ -57,6 +69,14 @@ nlohmann::json to_json(const std::vector<ChannelError>& e) {
 }
 
 namespace {
+nlohmann::json order_search_json(OrderCriterion criterion, const std::vector<ArxOrderCandidate>& candidates) {
+  nlohmann::json c = nlohmann::json::array();
+  for (const auto& k : candidates)
+    c.push_back({{"na", k.na}, {"nb", k.nb}, {"parameters", k.n_parameters}, {"ridge", k.ridge}, {"score", k.score},
+                 {"stable", k.stable}, {"note", k.note}});
+  return {{"criterion", criterion == OrderCriterion::Aic ? "aic" : "validation"}, {"candidates", c}};
+}
+
 // The ARX of the options: fixed orders (validation errors on `fit_validation` when given) or the
 // order search, scored on `val` (AIC when there is none); the search's candidates go into
 // `report` when given.
@@ -66,13 +86,7 @@ ArxFit configured_arx(const DataSet& train, const DataSet& val, const TrainOptio
   ArxOrderSearch s = o.arx_search;
   if (val.sequences.empty()) s.criterion = OrderCriterion::Aic;
   ArxOrderResult r = select_arx_order(train, val, s);
-  if (report) {
-    nlohmann::json c = nlohmann::json::array();
-    for (const auto& k : r.candidates)
-      c.push_back({{"na", k.na}, {"nb", k.nb}, {"parameters", k.n_parameters}, {"ridge", k.ridge}, {"score", k.score},
-                   {"stable", k.stable}, {"note", k.note}});
-    (*report)["order_search"] = {{"criterion", s.criterion == OrderCriterion::Aic ? "aic" : "validation"}, {"candidates", c}};
-  }
+  if (report) (*report)["order_search"] = order_search_json(s.criterion, r.candidates);
   return std::move(r.best);
 }
 }  // namespace
@@ -93,13 +107,14 @@ TrainResult train_rom(const std::vector<GafRecord>& records, const std::vector<G
   } else if (o.split_fraction > 0) {
     std::tie(train, val) = split_train_validation(train, o.split_fraction);
   }
-  if (o.input_derivatives != 0 && o.type != RomType::Rfa) {
-    train = with_derivative_inputs(train, o.input_derivatives);
-    if (!val.sequences.empty()) val = with_derivative_inputs(val, o.input_derivatives);
+  const int derivatives = o.type == RomType::Rfa ? 0 : (o.type == RomType::NormalwashArx ? 1 : o.input_derivatives);
+  if (derivatives != 0) {
+    train = with_derivative_inputs(train, derivatives);
+    if (!val.sequences.empty()) val = with_derivative_inputs(val, derivatives);
   }
   TrainResult res;
   nlohmann::json& j = res.report;
-  j["input_derivatives"] = o.type == RomType::Rfa ? 0 : o.input_derivatives;
+  j["input_derivatives"] = derivatives;
   j["model"] = to_string(o.type);
   j["time_base"] = to_string(train.time_base);
   j["step"] = train.step;
@@ -169,6 +184,33 @@ TrainResult train_rom(const std::vector<GafRecord>& records, const std::vector<G
         j["monomials"] = fit.rom->n_monomials();
         j["pole_radius"] = fit.spectral_radius;
       }
+      break;
+    }
+    case RomType::NormalwashArx: {
+      NormalwashArxOptions no = o.normalwash_arx;
+      no.search = o.arx_search;
+      if (o.fixed_orders) {
+        no.search.na_min = no.search.na_max = o.arx.na;
+        no.search.nb_min = no.search.nb_max = o.arx.nb;
+        no.search.ridges = {o.arx.ridge};
+        no.search.base = o.arx;
+      }
+      if (val.sequences.empty()) no.search.criterion = OrderCriterion::Aic;
+      const NormalwashArxFit fit = fit_normalwash_arx(train, val, *o.surface, no);
+      res.summary = fit.summary;
+      if (fit.summary.ok()) res.rom = fit.rom;
+      res.train = fit.train_one_step;
+      j["train_error_kind"] = "one step ahead";
+      res.validation = fit.validation;
+      j["panels"] = o.surface->n_panels();
+      j["discarded_energy"] = fit.discarded_energy;
+      if (fit.rom) {
+        j["basis_size"] = fit.rom->basis_size();
+        j["na"] = fit.rom->feature_arx().na();
+        j["nb"] = fit.rom->feature_arx().nb();
+        j["pole_radius"] = fit.rom->feature_arx().spectral_radius();
+      }
+      j["order_search"] = order_search_json(no.search.criterion, fit.candidates);
       break;
     }
     case RomType::Volterra: {

@@ -14,6 +14,7 @@
 #include "aero_sysid/arx.hpp"
 #include "aero_sysid/dataset.hpp"
 #include "aero_sysid/narx.hpp"
+#include "aero_sysid/normalwash_arx.hpp"
 #include "aero_sysid/poly_narx.hpp"
 #include "aero_sysid/rfa.hpp"
 #include "aero_sysid/volterra.hpp"
@@ -21,8 +22,8 @@
 
 namespace aerorom::sysid {
 
-enum class RomType { Arx, Narx, Volterra, Rfa, PolyNarx };
-RomType rom_type_from_string(const std::string& s);  // arx | narx | volterra | rfa | poly_narx
+enum class RomType { Arx, Narx, Volterra, Rfa, PolyNarx, NormalwashArx };
+RomType rom_type_from_string(const std::string& s);  // arx | narx | volterra | rfa | poly_narx | normalwash_arx
 const char* to_string(RomType t);
 
 struct TrainOptions {
@@ -39,6 +40,12 @@ struct TrainOptions {
   // above (fixed orders or the search) on the first linear_records records and the monomials on
   // the others.
   PolyNarxOptions poly_narx;
+  // Normalwash ARX: the flow model's surface kinematics (cfd::AeroSolver::surface_kinematics,
+  // required), the POD basis options, and the ARX orders of `fixed_orders`/`arx` or the search
+  // (normalwash_arx.search is filled from them). Inputs are always [q; q'] (input_derivatives 0
+  // or 1; 2 is refused).
+  std::optional<core::SurfaceKinematics> surface;
+  NormalwashArxOptions normalwash_arx;
   VolterraOptions volterra;
   RfaOptions rfa;
   bool allow_unstable = false;     // keep an unstable ARX (status stays Failed, the ROM is returned)

@@ -10,6 +10,7 @@
 
 #include "core/aero_model.hpp"
 #include "core/status.hpp"
+#include "core/surface_kinematics.hpp"
 
 namespace aerorom::cfd {
 
@@ -50,6 +51,11 @@ class AeroSolver : public core::AeroModel {
   // steady start here, which every clone then reuses). A summary that is not ok is for the
   // caller to report; the solver stays usable.
   virtual core::Summary prepare() { return {}; }
+
+  // Lifting-surface models whose loads are a fixed linear system driven by the panels'
+  // normalwash (the fixed-surface UVLM): that input map, for the normalwash ARX
+  // (aero_sysid/normalwash_arx.hpp); nullopt for other models.
+  virtual std::optional<core::SurfaceKinematics> surface_kinematics() const { return std::nullopt; }
 };
 
 }  // namespace aerorom::cfd

@@ -196,7 +196,8 @@ UvlmSolver::UvlmSolver(UvlmLattice lattice, const UvlmOptions& options, std::vec
   dx_ = 2 * lat_.reference_semichord / lat_.M;
 }
 
-core::SurfaceKinematics UvlmSolver::surface_kinematics() const {
+std::optional<core::SurfaceKinematics> UvlmSolver::surface_kinematics() const {
+  if (opt_.surface != UvlmOptions::Surface::Fixed) return std::nullopt;
   const int M = lat_.M, N = lat_.N, n = M * N, nm = n_modes();
   core::SurfaceKinematics k;
   k.diagonal1.resize(n, 3);

@@ -43,7 +43,6 @@
 
 #include "cfd/aero_solver.hpp"
 #include "cfd/strip_theory.hpp"
-#include "core/surface_kinematics.hpp"
 #include "structure/modal_basis.hpp"
 
 namespace aerorom::cfd {
@@ -106,12 +105,12 @@ class UvlmSolver : public AeroSolver {
   // clones; thread-safe). Deforming surface: nullopt (use cfd::harmonic_gaf).
   std::optional<Eigen::MatrixXcd> gaf_matrix(double k, const core::FlightCondition& fc) const override;
 
-  // The fixed-surface boundary condition's kinematics (core/surface_kinematics.hpp): panel
+  // Fixed surface: the boundary condition's kinematics (core/surface_kinematics.hpp) — panel
   // diagonals (c − a, b − d of the corners above) and collocation points moving with the modes,
-  // so that UvlmSolver's right-hand side per unit U before the wake term is exactly
-  // SurfaceKinematics::normalwash(q, q'), panel order i N + j. Input map of the normalwash ARX
-  // (aero_sysid/normalwash_arx.hpp).
-  core::SurfaceKinematics surface_kinematics() const;
+  // so that the right-hand side per unit U before the wake term is exactly
+  // SurfaceKinematics::normalwash(q, q'), panel order i N + j. Deforming surface: nullopt (its
+  // influence matrices move too, so the normalwash is not its only nonlinearity).
+  std::optional<core::SurfaceKinematics> surface_kinematics() const override;
 
   const UvlmLattice& lattice() const { return lat_; }
   const UvlmOptions& options() const { return opt_; }

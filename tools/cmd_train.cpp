@@ -1,11 +1,14 @@
-// `aerorom train RECORD.h5... --model arx|narx|poly_narx|volterra|rfa [...] -o arom.h5 [--json]`:
+// `aerorom train RECORD.h5... --model arx|narx|poly_narx|normalwash_arx|volterra|rfa [...] -o arom.h5 [--json]`:
 // identifies an aero ROM from GAF records (aero_sysid/train.hpp) and writes it
-// (aero_sysid/aero_rom_io.hpp, format aerorom.aero_rom).
+// (aero_sysid/aero_rom_io.hpp, format aerorom.aero_rom). normalwash_arx also reads the flow
+// model the records came from (--flow, optionally --modes) for its surface kinematics.
 #include <cstdio>
 #include <memory>
 
 #include "aero_sysid/aero_rom_io.hpp"
 #include "aero_sysid/train.hpp"
+#include "cfd/flow_model.hpp"
+#include "structure/modal_basis.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "tools/cli_common.hpp"
@@ -17,7 +20,9 @@ namespace {
 struct TrainArgs {
   std::vector<std::string> records, validation;
   std::string model = "arx", output, orders, search, criterion, structure;  // criterion, structure: empty = default
-  std::string time_base = "reduced", lags, ridge, nonlinear_inputs, max_input_degree;
+  std::string time_base = "reduced", lags, ridge, nonlinear_inputs, max_input_degree, flow, modes_file;
+  int pod_size = 0;
+  double pod_tolerance = 1e-8;
   double resample = 0, split = 0, regularization = 1e-6, pole = 0, kmax = 0;
   int hidden = 10, iterations = 100, starts = 2, patience = 10, threads = 1, volterra_order = 2, basis = 0,
       quadratic_basis = 4, n_lags = 4, derivatives = 0, degree = 3, nonlinear_lags = 0, linear_records = 0;
@@ -33,10 +38,11 @@ std::pair<int, int> two_ints(const std::string& s, const std::string& what) {
 }
 
 const Registrar reg(
-    "train", "identify an aero ROM (ARX, NARX, polynomial NARX, Volterra, Roger RFA) from GAF records", [](CLI::App& sub) {
+    "train", "identify an aero ROM (ARX, NARX, polynomial NARX, normalwash ARX, Volterra, Roger RFA) from GAF records",
+    [](CLI::App& sub) {
       auto a = std::make_shared<TrainArgs>();
       sub.add_option("records", a->records, "training GAF records (HDF5, format aerorom.gaf_record)")->required();
-      sub.add_option("--model", a->model, "arx | narx | poly_narx | volterra | rfa (default arx)");
+      sub.add_option("--model", a->model, "arx | narx | poly_narx | normalwash_arx | volterra | rfa (default arx)");
       sub.add_option("-o,--output", a->output, "ROM file to write (HDF5, format aerorom.aero_rom)")->required();
       sub.add_option("--validation", a->validation, "validation records (order choice, early stopping, reported errors)");
       sub.add_option("--split", a->split, "without --validation: validate on this fraction of the training data");
@@ -77,6 +83,16 @@ const Registrar reg(
       sub.add_flag("--output-error", a->output_error, "poly_narx with --linear-records: fit the monomials to the free-run error");
       sub.add_flag("--hammerstein", a->hammerstein,
                    "poly_narx with --linear-records: monomials as an input distortion u + G phi(u) in front of the ARX");
+      sub.add_option("--flow", a->flow,
+                     "normalwash_arx: the flow-model file the records came from (a fixed-surface UVLM), for its panel "
+                     "kinematics")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--modes", a->modes_file, "normalwash_arx: the modes the records used, if not the flow file's structure "
+                     "(HDF5 aerorom.modes, as `aerorom record --modes`)")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--pod-size", a->pod_size, "normalwash_arx: POD basis size of the panel normalwash (default 0: by --pod-tolerance)");
+      sub.add_option("--pod-tolerance", a->pod_tolerance,
+                     "normalwash_arx: largest discarded share of the training normalwash energy (default 1e-8)");
       sub.add_option("--volterra-order", a->volterra_order, "Volterra order 1 | 2 (default 2)");
       sub.add_option("--pole", a->pole, "Volterra Laguerre pole a in (0,1) (default: chosen by validation)");
       sub.add_option("--basis", a->basis, "Volterra Laguerre functions L (default: chosen)");
@@ -151,6 +167,21 @@ const Registrar reg(
         if (ridges.size() == 1) o.poly_narx.ridge = ridges[0];  // several: searched for the linear part only (0 for the monomials)
         if (!a->nonlinear_inputs.empty()) o.poly_narx.nonlinear_inputs = parse_ints(a->nonlinear_inputs, "--nonlinear-inputs");
         if (!a->max_input_degree.empty()) o.poly_narx.max_input_degree = parse_ints(a->max_input_degree, "--max-input-degree");
+        if (o.type == sysid::RomType::NormalwashArx) {
+          if (a->flow.empty())
+            throw core::InputError("train --model normalwash_arx needs --flow FLOW.yaml, the flow model the records came from");
+          std::optional<structure::ModalBasis> given;
+          if (!a->modes_file.empty()) given = structure::read_modes(a->modes_file);
+          const cfd::FlowModel fm = cfd::load_flow(a->flow, given ? &*given : nullptr);
+          o.surface = fm.solver->surface_kinematics();
+          if (!o.surface)
+            throw core::InputError("train --model normalwash_arx: the flow model `" + a->flow + "` (" + fm.solver->name() +
+                                   ") has no fixed lifting surface; use a UVLM with surface: fixed, or another --model");
+          o.normalwash_arx.basis_size = a->pod_size;
+          o.normalwash_arx.basis_tolerance = a->pod_tolerance;
+        } else if (!a->flow.empty() || !a->modes_file.empty()) {
+          throw core::InputError("train: --flow/--modes apply to --model normalwash_arx only");
+        }
         o.volterra.order = a->volterra_order;
         o.volterra.pole = a->pole;
         o.volterra.n_basis = a->basis;
