@@ -1,29 +1,37 @@
 // Issue item "nonlinear HALE + UVLM": the cubic HALE structural ROM (tests/coupling/
 // cubic_hale_rom.hpp) with the UVLM (data/flow/hale_uvlm.yaml on the ROM's 3 modes, coarsened
 // spanwise for cost: 6 x 12 panels, 15-chord wake, Δs = 1/3), direct coupling (the UVLM time
-// stepping in the Newmark loop on its own step) against ROM-ROM with (a) the linear UVLM-trained
-// ARX of uvlm_arx_helpers.hpp and (b) a polynomial NARX (aero_sysid/poly_narx.hpp) that keeps
-// that ARX as its linear part and adds an input nonlinearity fitted to large-amplitude UVLM
-// records. docs/coupling.md "Nonlinear HALE + UVLM" has the numbers and their reading.
+// stepping in the Newmark loop on its own step) against ROM-ROM with three aero ROMs:
+//   (a) the linear UVLM-trained ARX of uvlm_arx_helpers.hpp;
+//   (b) a polynomial NARX (aero_sysid/poly_narx.hpp): that ARX plus an odd q³/q⁵ input
+//       distortion fitted to large-amplitude UVLM records;
+//   (c) the normalwash ARX (aero_sysid/normalwash_arx.hpp): the panels' exact normalwash
+//       w(q, q') (displaced normals, surface velocity) as input map, POD-reduced, and an ARX in
+//       its coordinates identified from UVLM records at RMS 0.01 … 0.6.
+// docs/coupling.md "Nonlinear HALE + UVLM" has the numbers and their reading.
 //
 // Asserted: LCOs above the linear flutter speed (p-k on the lattice's gaf_matrix) whose tip
 // deflection and twist grow with speed (seed 001 Fig. 13's trend); the linear flutter point of
-// ROM-ROM with the ARX within 1 % of direct (measured +0.22 %); the ARX's Q(ik) within 1 % of
-// the UVLM's at the LCO frequency and its third harmonic (measured 5e-4, 1e-4); the UVLM's
-// amplitude dependence (linear ARX vs UVLM on sinusoids at ω_F: < 0.5 % at q = 0.01, > 10 % at
-// q = 1; measured 0.05 %, 30 %); the polynomial NARX closer to the UVLM than the ARX on the
-// direct LCO motion (open loop, not trained on) and in ROM-ROM LCO amplitude.
-// NOT met, printed only: ROM-ROM against direct within 5 % in LCO amplitude. Measured at
-// 1.10 / 1.15 U_F: direct tip 0.202 / 0.240 m, twist 0.949 / 1.178 rad; ARX ROM-ROM 0.54 /
-// 2.32 m, 1.81 / 2.02 rad (+169 % / +867 % tip, +91 % / +71 % twist); polynomial NARX ROM-ROM −11 % / −18 % at 1.10 and
-// −16 % / −26 % at 1.15 (tip / twist). Near flutter there is no small LCO to compare: at
-// 1.06 U_F the direct run is already at q ≈ 0.65 (printed).
+// ROM-ROM with the ARX and with the normalwash ARX within 1 % of direct (measured +0.22 %,
+// +0.07 %); the ARX's Q(ik) within 1 % of the UVLM's at the LCO frequency and its third harmonic
+// (measured 5e-4, 1e-4); the UVLM's amplitude dependence (linear ARX vs UVLM on sinusoids at ω_F:
+// < 0.5 % at q = 0.01, > 10 % at q = 1; measured 0.05 %, 30 %); the normalwash ARX on an unseen
+// random record within 1 % NRMSE (measured 0.10–0.17 %), on the q = 1 sinusoid within 1 %
+// (0.11 %) and open loop on the direct LCO motion within 1 % (0.10 %, 0.12 %);
+// the issue's bar — ROM-ROM against direct within 5 % in LCO amplitude (tip and twist) — with
+// the normalwash ARX at 1.10 and 1.15 U_F, and the LCO frequency within 1 %. Measured: direct
+// tip 0.2017 / 0.2401 m, twist 0.949 / 1.178 rad; normalwash ARX +0.08 % / +0.12 % (1.10 U_F),
+// +0.08 % / +0.33 % (1.15 U_F), frequency within 0.03 %. The linear ARX (+169 % / +867 % tip) and the polynomial NARX
+// (−11 % … −26 %) miss it; the polynomial NARX is asserted closer than the ARX only. Near
+// flutter there is no small LCO to compare: at 1.06 U_F the direct run is already at q ≈ 0.65
+// (printed).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 #include <cstdio>
 
+#include "aero_sysid/normalwash_arx.hpp"
 #include "aero_sysid/poly_narx.hpp"
 #include "aero_sysid/signals.hpp"
 #include "aero_sysid/validation.hpp"
@@ -78,21 +86,42 @@ TEST(CouplingHaleNonlinearValidationSlow, CubicRomUvlmDirectLcoAboveFlutter) {
   const auto linear_arx = std::dynamic_pointer_cast<sysid::ArxRom>(arx);
   ASSERT_TRUE(linear_arx);
   std::shared_ptr<sysid::PolyNarxRom> poly;
+  std::shared_ptr<sysid::NormalwashArxRom> nwarx;
   {
     RecordOptions ro;
     ro.dt = *uv->required_time_step(fm.condition);
     ro.semichord = b;
-    std::vector<sysid::GafRecord> recs;
-    unsigned seed = 8;
-    for (const double A : {0.15, 0.3, 0.45, 0.6}) {
+    auto random_record = [&](double A, unsigned seed) {
       auto so = sysid::default_signal_options(sysid::SignalKind::Random, A * Eigen::Vector3d(1, 0.5, 1),
                                               Eigen::VectorXd::Constant(s.n(), 2 * wF));
       so.duration = 12;
-      so.seed = seed++;
+      so.seed = seed;
       auto m = uv->clone();
       const auto r = record_response(*m, fm.condition, sysid::Signal(so, s.n()), ro);
-      ASSERT_TRUE(r.summary.ok()) << r.summary.brief();
-      recs.push_back(r.record);
+      EXPECT_TRUE(r.summary.ok()) << r.summary.brief();
+      return r.record;
+    };
+    std::vector<sysid::GafRecord> recs;
+    unsigned seed = 8;
+    for (const double A : {0.15, 0.3, 0.45, 0.6}) recs.push_back(random_record(A, seed++));
+    // Normalwash ARX: the same records plus one in the linear range (RMS 0.01), validated on an
+    // unseen random record (RMS 0.4, another seed); ARX(11, 12) as the linear ARX's search
+    // chose, ridge 1e-10; POD basis to 1e-8 of the normalwash energy (9 of 72 panels).
+    {
+      std::vector<sysid::GafRecord> nrecs = recs;
+      nrecs.push_back(random_record(0.01, seed++));
+      const sysid::DataSet val = sysid::with_derivative_inputs(sysid::make_dataset({random_record(0.4, 99)}, {}), 1);
+      sysid::NormalwashArxOptions no;
+      no.search.na_min = no.search.na_max = 11;
+      no.search.nb_min = no.search.nb_max = 12;
+      no.search.ridges = {1e-10};
+      const sysid::NormalwashArxFit nf = sysid::fit_normalwash_arx(sysid::with_derivative_inputs(sysid::make_dataset(nrecs, {}), 1),
+                                                                   val, *uv->surface_kinematics(), no);
+      ASSERT_TRUE(nf.summary.ok()) << nf.summary.message;
+      std::printf("  %s\n  normalwash ARX on the unseen random record, NRMSE per GAF: %.4f %.4f %.4f\n", nf.summary.message.c_str(),
+                  nf.validation[0].nrmse, nf.validation[1].nrmse, nf.validation[2].nrmse);
+      EXPECT_LT(sysid::max_nrmse(nf.validation), 0.01);
+      nwarx = nf.rom;
     }
     sysid::PolyNarxOptions po;
     po.degree = 5;
@@ -109,6 +138,7 @@ TEST(CouplingHaleNonlinearValidationSlow, CubicRomUvlmDirectLcoAboveFlutter) {
   const CoupledProblem direct = make_problem(s, uv, fm.condition);
   const CoupledProblem rr = make_problem(s, arx, fm.condition);
   const CoupledProblem rp = make_problem(s, poly, fm.condition);
+  const CoupledProblem rn = make_problem(s, nwarx, fm.condition);
   ASSERT_EQ(direct.outputs.size(), 2);
   ASSERT_TRUE(rr.discrete.has_value());
   // The ARX against the UVLM's own Q(ik) (gaf_matrix, its linearisation) at the flutter
@@ -129,7 +159,7 @@ TEST(CouplingHaleNonlinearValidationSlow, CubicRomUvlmDirectLcoAboveFlutter) {
     EXPECT_LT((Hq - G).norm() / G.norm(), 0.01);
   }
   // The UVLM time stepping against the (linear) ARX on sinusoids of growing amplitude at ω_F.
-  std::vector<double> nl;
+  std::vector<double> nl, nw;
   for (double A : {0.01, 0.1, 0.3, 1.0}) {
     sysid::SignalOptions so = sysid::default_signal_options(sysid::SignalKind::Sine, Eigen::VectorXd::Constant(s.n(), A),
                                                             Eigen::VectorXd::Constant(s.n(), wF));
@@ -142,19 +172,25 @@ TEST(CouplingHaleNonlinearValidationSlow, CubicRomUvlmDirectLcoAboveFlutter) {
     ASSERT_TRUE(r.summary.ok()) << r.summary.brief();
     const auto v = sysid::validate_rom(*arx, r.record);
     const auto vp = sysid::validate_rom(*poly, r.record);
+    const auto vn = sysid::validate_rom(*nwarx, r.record);
     std::printf("  sine at w_F, q amplitude %.2f: UVLM vs linear ARX, NRMSE per GAF %.4f %.4f %.4f; polynomial NARX %.4f %.4f "
-                "%.4f\n", A, v.errors[0].nrmse, v.errors[1].nrmse, v.errors[2].nrmse, vp.errors[0].nrmse, vp.errors[1].nrmse,
-                vp.errors[2].nrmse);
+                "%.4f; normalwash ARX %.4f %.4f %.4f\n", A, v.errors[0].nrmse, v.errors[1].nrmse, v.errors[2].nrmse,
+                vp.errors[0].nrmse, vp.errors[1].nrmse, vp.errors[2].nrmse, vn.errors[0].nrmse, vn.errors[1].nrmse,
+                vn.errors[2].nrmse);
     nl.push_back(sysid::max_nrmse(v.errors));
+    nw.push_back(sysid::max_nrmse(vn.errors));
   }
   EXPECT_LT(nl.front(), 0.005);  // linear range: the ARX is the UVLM
   EXPECT_GT(nl.back(), 0.1);     // q = 1 (the LCO's range): the UVLM is no longer linear
-  const FlutterResult fl = linear_flutter(make_problem(lin, arx, fm.condition), ax, range(22, 40, 0.5), FlutterMethod::Discrete);
-  ASSERT_NE(fl.first_flutter(), nullptr) << fl.summary.brief();
-  std::printf("cubic HALE ROM + UVLM %dx%d: linear flutter direct p-k %.3f m/s at %.3f rad/s, ROM-ROM %.3f m/s at %.3f rad/s "
-              "(%+.2f %%)\n", uo.chordwise, uo.spanwise, Uf, pk.first_flutter()->frequency, fl.first_flutter()->value,
-              fl.first_flutter()->frequency, 100 * (fl.first_flutter()->value / Uf - 1));
-  EXPECT_NEAR(fl.first_flutter()->value / Uf, 1.0, 0.01);
+  EXPECT_LT(nw.back(), 0.01);    // ... and the normalwash ARX follows it there
+  for (const auto& [rom, what] : {std::pair{arx, "ARX"}, std::pair<std::shared_ptr<sysid::AeroRom>, const char*>{nwarx, "normalwash ARX"}}) {
+    const FlutterResult fl = linear_flutter(make_problem(lin, rom, fm.condition), ax, range(22, 40, 0.5), FlutterMethod::Discrete);
+    ASSERT_NE(fl.first_flutter(), nullptr) << what << ": " << fl.summary.brief();
+    std::printf("cubic HALE ROM + UVLM %dx%d: linear flutter direct p-k %.3f m/s at %.3f rad/s, ROM-ROM (%s) %.3f m/s at %.3f "
+                "rad/s (%+.2f %%)\n", uo.chordwise, uo.spanwise, Uf, pk.first_flutter()->frequency, what,
+                fl.first_flutter()->value, fl.first_flutter()->frequency, 100 * (fl.first_flutter()->value / Uf - 1));
+    EXPECT_NEAR(fl.first_flutter()->value / Uf, 1.0, 0.01) << what;
+  }
   // Excitation: from rest, a smooth force pulse f_j = 0.1 sin²(πt/T) on every mode, T one
   // flutter period (a displacement kick is a step input, outside the FIM-trained ARX's band).
   const double Tp = 2 * M_PI / pk.first_flutter()->frequency;
@@ -219,10 +255,24 @@ TEST(CouplingHaleNonlinearValidationSlow, CubicRomUvlmDirectLcoAboveFlutter) {
     const TimeHistory hp = run(rp, U);
     const LcoPoint p = classify(hp, rp.outputs, {});
     const double pe0 = p.output_amplitude(0) / d.output_amplitude(0) - 1, pe1 = p.output_amplitude(1) / d.output_amplitude(1) - 1;
-    std::printf("  polynomial NARX ROM-ROM: %s tip %.4f m twist %.4f rad %.3f rad/s (%+.1f %%, %+.1f %%; 5 %% target NOT met, "
+    std::printf("  polynomial NARX ROM-ROM: %s tip %.4f m twist %.4f rad %.3f rad/s (%+.1f %%, %+.1f %%; the 5 %% bar is the normalwash ARX's, "
                 "not asserted)%s\n", to_string(p.motion), p.output_amplitude(0), p.output_amplitude(1), p.frequency, 100 * pe0,
                 100 * pe1, hp.summary.ok() ? "" : (" — " + hp.summary.brief()).c_str());
     EXPECT_TRUE(hp.summary.ok()) << hp.summary.brief();
+    // The issue's bar: ROM-ROM within 5 % of direct in LCO amplitude, with the normalwash ARX.
+    const double ol_nw = open_loop(*nwarx, "normalwash ARX", hd, U);
+    const TimeHistory hn = run(rn, U);
+    ASSERT_TRUE(hn.summary.ok()) << hn.summary.brief();
+    const LcoPoint nwp = classify(hn, rn.outputs, {});
+    const double ne0 = nwp.output_amplitude(0) / d.output_amplitude(0) - 1, ne1 = nwp.output_amplitude(1) / d.output_amplitude(1) - 1;
+    std::printf("  normalwash ARX ROM-ROM: %s tip %.4f m twist %.4f rad %.3f rad/s (%+.2f %%, %+.2f %%, frequency %+.2f %%)\n",
+                to_string(nwp.motion), nwp.output_amplitude(0), nwp.output_amplitude(1), nwp.frequency, 100 * ne0, 100 * ne1,
+                100 * (nwp.frequency / d.frequency - 1));
+    EXPECT_EQ(nwp.motion, Motion::Lco) << nwp.reason;
+    EXPECT_LT(std::abs(ne0), 0.05);  // measured +0.08 % (1.10 U_F), +0.08 % (1.15 U_F)
+    EXPECT_LT(std::abs(ne1), 0.05);  // measured +0.12 %, +0.33 %
+    EXPECT_NEAR(nwp.frequency / d.frequency, 1.0, 0.01);
+    EXPECT_LT(ol_nw, 0.01);  // measured 0.0010 (1.10 U_F), 0.0012 (1.15 U_F); polynomial NARX 0.08, 0.15
     EXPECT_LT(std::abs(pe0), std::abs(r.output_amplitude(0) / d.output_amplitude(0) - 1));  // closer than the linear ARX
     EXPECT_LT(std::abs(pe1), std::abs(r.output_amplitude(1) / d.output_amplitude(1) - 1));
     EXPECT_EQ(d.motion, Motion::Lco) << d.reason;
