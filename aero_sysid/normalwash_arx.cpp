@@ -5,6 +5,7 @@
 
 #include "core/checks.hpp"
 #include "core/error.hpp"
+#include "core/log.hpp"
 
 namespace aerorom::sysid {
 
@@ -134,6 +135,40 @@ DataSet feature_data(const DataSet& d, const core::SurfaceKinematics& kin, const
   return f;
 }
 
+// Largest in-plane (chordwise/spanwise) surface speed per unit U over the records, |Φc∥ q'| / b at
+// the collocation points, and the mode contributing most to it. The UVLM's loads carry a
+// surface-velocity term (v_surface · τ) ΔΓ, bilinear in q' and the circulation, that this model's
+// input map does not represent; it matters when that speed is a sizeable fraction of U (a
+// chord-bending mode). Measured on data/flow/hale_uvlm.yaml (5 modes, chord 1 among them): a sine
+// of q = 0.5 at 25 rad/s is followed to 0.02 % NRMSE when the records leave the chord mode at
+// rest, 4-8 % when they move it at RMS 0.2-0.4.
+std::pair<double, int> in_plane_speed(const DataSet& d, const core::SurfaceKinematics& kin) {
+  const int nm = kin.n_modes(), n = kin.n_panels();
+  Eigen::MatrixXd par(3 * n, nm);  // in-plane part of the collocation modes
+  for (int p = 0; p < n; ++p) {
+    const Eigen::Vector3d n0 = Eigen::Vector3d(kin.diagonal1.row(p)).cross(Eigen::Vector3d(kin.diagonal2.row(p))).normalized();
+    const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - n0 * n0.transpose();
+    par.middleRows(3 * p, 3) = proj * kin.collocation_modes.middleRows(3 * p, 3);
+  }
+  double worst = 0;
+  int mode = -1;
+  for (const auto& s : d.sequences)
+    for (int k = 0; k < s.n_samples(); ++k) {
+      const Eigen::VectorXd qp = s.u.row(k).tail(nm).transpose();
+      const Eigen::VectorXd v = par * qp / kin.semichord;
+      for (int p = 0; p < n; ++p) {
+        const double sp = v.segment<3>(3 * p).norm();
+        if (sp > worst) {
+          worst = sp;
+          Eigen::Index m = 0;
+          (par.middleRows(3 * p, 3).array().rowwise() * qp.transpose().array()).matrix().colwise().norm().maxCoeff(&m);
+          mode = static_cast<int>(m);
+        }
+      }
+    }
+  return {worst, mode};
+}
+
 }  // namespace
 
 NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validation, const core::SurfaceKinematics& kin,
@@ -144,6 +179,15 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   check_modal_data(train, kin, "training");
   check_modal_data(validation, kin, "validation");
   const Eigen::VectorXd w0 = rest_normalwash(kin);
+  if (const auto [speed, m] = in_plane_speed(train, kin); speed > 1e-3) {
+    const std::string name = m < static_cast<int>(train.mode_labels.size()) ? train.mode_labels[static_cast<std::size_t>(m)]
+                                                                             : "mode " + std::to_string(m + 1);
+    core::log_warn("normalwash ARX: the training records move the surface in its own plane (chordwise/spanwise) at up to "
+                   "{:.2g} % of U, mostly through {}; the flow model's loads then carry a surface-velocity x circulation "
+                   "term this model does not represent, so expect errors of that order at large rates of that mode "
+                   "(docs/aero_sysid.md \"Normalwash ARX\"); leave it at rest in the records if it is not needed",
+                   100 * speed, name);
+  }
   // POD of the training normalwash: eigen-decomposition of the panel Gram matrix WᵀW.
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kin.n_panels(), kin.n_panels());
   for (const auto& s : train.sequences) {

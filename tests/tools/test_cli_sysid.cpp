@@ -154,3 +154,69 @@ TEST(CliSysid, PolyNarxRecoversAKnownSystem) {
   ASSERT_EQ(m.code, 0) << m.out << m.err;
   EXPECT_EQ(nlohmann::json::parse(m.out).at("monomials"), 2);  // u^2, u^3
 }
+
+// `aerorom record` (fixed-surface UVLM, data/flow/hale_uvlm.yaml: 5 modes, 6 x 24 panels) →
+// `aerorom train --model normalwash_arx --flow` → `aerorom validate` on a large-amplitude sine it
+// was not trained on. Reference: the UVLM itself. The fixed-surface UVLM is a linear system
+// driven by the panel normalwash (cfd/uvlm.hpp), so the normalwash ARX — that exact input map and
+// an identified ARX — follows it at amplitudes where the displaced normals make it nonlinear,
+// while an ARX in [q, q'] of the same orders and records cannot. The chord mode (mode 4) stays
+// (nearly) at rest: its in-plane surface velocity adds a load term the model does not represent, and moving
+// it draws the fit's warning (docs/aero_sysid.md "Normalwash ARX"; measured 4-8 % then).
+TEST(CliSysid, NormalwashArxFollowsTheUvlmAtLargeAmplitude) {
+  const std::string flow = std::string(AERO_DATA_DIR) + "/flow/hale_uvlm.yaml";
+  // The chord mode barely moves (1e-4: in-plane speed < 0.1 % of U, no warning; not 0, so the
+  // comparison ARX in [q, q'] has no constant input).
+  auto amplitudes = [](const char* a) { return std::string(a) + "," + a + "," + a + ",1e-4," + a; };
+  std::string train;
+  int seed = 3;
+  for (const char* amplitude : {"0.01", "0.2", "0.4"}) {
+    const std::string r = tmp(std::string("uvlm_random_") + amplitude + ".h5");
+    ASSERT_EQ(run("record " + flow + " --signal random --amplitude " + amplitudes(amplitude) + " --frequencies 50 --duration 12 --seed " +
+                  std::to_string(seed++) + " -o " + r).code, 0);
+    train += r + " ";
+  }
+  const std::string val = tmp("uvlm_val.h5"), sine = tmp("uvlm_sine.h5");
+  ASSERT_EQ(run("record " + flow + " --signal random --amplitude " + amplitudes("0.3") + " --frequencies 50 --duration 12 --seed 11 -o " +
+                val).code, 0);
+  ASSERT_EQ(run("record " + flow + " --signal sine --amplitude " + amplitudes("0.5") + " --frequencies 25 --duration 3 -o " + sine).code, 0);
+  const std::string nw = tmp("nwarx.h5"), lin = tmp("uvlm_arx.h5");
+  const CliRun t = run("train " + train + "--model normalwash_arx --flow " + flow + " --orders 11,12 --ridge 1e-10 --validation " +
+                       val + " -o " + nw + " --json");
+  ASSERT_EQ(t.code, 0) << t.out << t.err;
+  EXPECT_EQ(t.err.find("own plane"), std::string::npos) << t.err;  // no in-plane mode moved
+  const nlohmann::json jt = nlohmann::json::parse(t.out);
+  EXPECT_EQ(jt.at("model"), "normalwash_arx");
+  EXPECT_EQ(jt.at("panels"), 6 * 24);
+  EXPECT_EQ(jt.at("input_derivatives"), 1);
+  EXPECT_LE(jt.at("discarded_energy").get<double>(), 1e-8);
+  EXPECT_LT(jt.at("validation_max_nrmse").get<double>(), 0.005);  // measured 9e-4
+  ASSERT_EQ(run("train " + train + "--model arx --derivatives 1 --orders 11,12 --ridge 1e-10 -o " + lin).code, 0);
+  auto worst = [&](const std::string& rom) {
+    const CliRun v = run("validate " + rom + " " + sine + " --no-plot --json");
+    EXPECT_EQ(v.code, 0) << v.out << v.err;
+    const nlohmann::json j = nlohmann::json::parse(v.out);
+    double e = 0;
+    for (const auto& o : j.at("outputs")) e = std::max(e, o.at("nrmse").get<double>());
+    return e;
+  };
+  const double e_nw = worst(nw), e_arx = worst(lin);
+  std::printf("UVLM sine q = 0.5 (not trained on), worst-output NRMSE: normalwash ARX %.2e, ARX %.2e\n", e_nw, e_arx);
+  EXPECT_LT(e_nw, 0.005);       // measured 2e-4
+  EXPECT_GT(e_arx, 10 * e_nw);  // measured 0.08
+  // Moving the chord mode in the records draws the warning.
+  const std::string chord = tmp("uvlm_chord.h5");
+  ASSERT_EQ(run("record " + flow + " --signal random --amplitude 0.2 --frequencies 50 --duration 2 -o " + chord).code, 0);
+  const CliRun tw = run("train " + chord + " --model normalwash_arx --flow " + flow + " --orders 2,2 -o " + tmp("x.h5"));
+  EXPECT_NE(tw.err.find("own plane"), std::string::npos) << tw.err;
+  EXPECT_NE(tw.err.find("through mode4"), std::string::npos) << tw.err;
+  // User mistakes (exit 2): no --flow; a flow model without a fixed lifting surface; --flow for
+  // another model; q'' inputs.
+  const std::string base = "train " + train + "--orders 2,2 -o " + tmp("x.h5");
+  EXPECT_EQ(run(base + " --model normalwash_arx").code, 2);
+  const CliRun ts = run(base + " --model normalwash_arx --flow " + kFlow);
+  EXPECT_EQ(ts.code, 2);
+  EXPECT_NE(ts.err.find("fixed lifting surface"), std::string::npos) << ts.err;
+  EXPECT_EQ(run(base + " --model arx --flow " + flow).code, 2);
+  EXPECT_EQ(run(base + " --model normalwash_arx --flow " + flow + " --derivatives 2").code, 2);
+}
