@@ -6,14 +6,23 @@
 //    Strip theory is itself a small linear state space, so this ratio stays small.
 //  * CouplingHaleUvlmRomRom: the same with the UVLM (data/flow/hale_uvlm.yaml) as the direct
 //    model and an ARX trained on UVLM records: the CFD-cost case the 100x target is about.
+//  * CouplingHaleUvlmNormalwashRomRom: the same UVLM against ROM-ROM with the normalwash ARX
+//    (aero_sysid/normalwash_arx.hpp, trained on large-amplitude random UVLM records) on a large
+//    transient (force pulse driving the modes to |q| ~ 0.3, where the linear ARX is no longer
+//    the UVLM); counters ratio_vs_direct (target >= 100, aim 1000, as above) and
+//    amplitude_error = max over modes of |q_rom - q_direct|_inf / |q_direct|_inf (same answer).
 //  * CouplingHaleLcoSweep40: a 40-point ROM-ROM LCO sweep (kicked points, in parallel on 2
 //    threads, 10 s each); counter ratio_vs_2s = 2 s / sweep time (target >= 1).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 #include <vector>
 #include <memory>
 
+#include "aero_sysid/normalwash_arx.hpp"
 #include "aero_sysid/signals.hpp"
 #include "aero_sysid/train.hpp"
 #include "cfd/flow_model.hpp"
@@ -173,6 +182,124 @@ void CouplingHaleUvlmRomRom(benchmark::State& state) {
   state.counters["ratio_vs_direct"] = direct / (rom / static_cast<double>(n));
 }
 BENCHMARK(CouplingHaleUvlmRomRom)->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// The same HALE wing and UVLM (data/flow/hale_uvlm.yaml, 5 modes, the linear structural ROM of
+// HaleUvlm) with a normalwash ARX trained as in tests/coupling/test_hale_uvlm_lco.cpp: band-limited
+// random records (12 s, 64 tones up to 50 rad/s ≈ 2 ω_F, all excited modes at once) at RMS
+// 0.15, 0.3, 0.45, 0.6 and one at 0.01 (linear range), ARX(11, 12), ridge 1e-10, POD basis to
+// 1e-8 of the normalwash energy, validated on an unseen random record at RMS 0.4.
+// The chord mode (mode 4, in-plane) is neither excited in training nor forced in the transient:
+// it has no linear GAF, and exciting it at these amplitudes (RMS 0.6) drops the normalwash ARX's
+// validation to ~9 % NRMSE (0.1 % without): its in-plane surface velocity changes the UVLM's
+// loads in a way the normalwash input map does not carry. Left at rest, it stays at rest in both runs.
+struct HaleUvlmNw {
+  static constexpr int kChordMode = 3;
+  rom::StructuralRom s;
+  std::shared_ptr<const core::AeroModel> uvlm, nwarx;
+  core::FlightCondition fc;
+  double validation_nrmse = 0;  // max over GAFs, free run on the unseen record
+  int basis_size = 0;
+  HaleUvlmNw() {
+    core::set_log_level(core::LogLevel::Error);
+    cfd::FlowModel fm = cfd::load_flow(std::string(AERO_DATA_DIR) + "/flow/hale_uvlm.yaml");
+    s = rom::StructuralRom::linear(*fm.basis, Eigen::VectorXd::Constant(1, 0.005));
+    fc = fm.condition;
+    const double b = fm.solver->reference_semichord(), dt = *fm.solver->required_time_step(fc);
+    Eigen::VectorXd mask = Eigen::VectorXd::Ones(s.n());
+    mask(kChordMode) = 0;
+    auto random = [&](double A, unsigned seed) {
+      auto so = sysid::default_signal_options(sysid::SignalKind::Random, A * mask, Eigen::VectorXd::Constant(s.n(), 50.0));
+      so.duration = 12;
+      so.seed = seed;
+      return so;
+    };
+    const auto rec =
+        records(*fm.solver, fc, dt, b, {random(0.15, 8), random(0.3, 9), random(0.45, 10), random(0.6, 11), random(0.01, 12)}, s.n());
+    const auto val = records(*fm.solver, fc, dt, b, {random(0.4, 99)}, s.n());
+    sysid::TrainOptions to;
+    to.type = sysid::RomType::NormalwashArx;
+    to.input_derivatives = 1;
+    to.fixed_orders = true;
+    to.arx.na = 11;
+    to.arx.nb = 12;
+    to.arx.ridge = 1e-10;
+    to.surface = *fm.solver->surface_kinematics();
+    const auto tr = sysid::train_rom(rec, val, to);
+    if (!tr.rom) throw std::runtime_error("normalwash ARX training failed: " + tr.summary.message);
+    for (const auto& e : tr.validation) validation_nrmse = std::max(validation_nrmse, e.nrmse);
+    if (const auto* r = dynamic_cast<const sysid::NormalwashArxRom*>(tr.rom.get())) basis_size = r->basis_size();
+    nwarx = tr.rom;
+    uvlm = std::shared_ptr<const core::AeroModel>(std::move(fm.solver));
+  }
+  static const HaleUvlmNw& get() {
+    static const HaleUvlmNw h;
+    return h;
+  }
+};
+
+// From rest, a smooth force pulse f_j = F_j sin²(πt/Tp), Tp one flutter period (2π/24.55 s),
+// F = [3, 26, 120, 0, 330] (chord mode at rest): peaks |q| ≈ 1.5, 0.41, 0.29, 0, 0.31 over
+// the 4 s at 30 m/s (just above the 6 x 24 lattice's flutter speed, 29.94 m/s), where the linear
+// ARX is no longer the UVLM (tests/coupling/test_hale_uvlm_lco.cpp: > 10 % NRMSE at q = 1).
+coupling::TimeHistory run_pulse(const std::shared_ptr<const core::AeroModel>& aero, const rom::StructuralRom& s,
+                                const core::FlightCondition& fc, double T) {
+  auto a = aero->clone();
+  coupling::SimulationOptions o;
+  o.duration = T;
+  const double Tp = 2 * M_PI / 24.55;
+  Eigen::VectorXd F(5);
+  F << 3, 26, 120, 0, 330;
+  if (F.size() != s.n()) throw std::runtime_error("run_pulse: expects the 5 modes of data/flow/hale_uvlm.yaml");
+  o.force = [Tp, F](double t) {
+    const double x = t < Tp ? std::sin(M_PI * t / Tp) : 0.0;
+    return Eigen::VectorXd(F * (x * x));
+  };
+  return coupling::simulate(s, *a, fc, coupling::InitialState::at_rest(s.n()), o);
+}
+
+// The nonlinear-aero case: direct UVLM coupling against ROM-ROM with the normalwash ARX, the same
+// 4 s pulse transient at 30 m/s on the UVLM's step (Δs = 1/3) in the same Newmark loop.
+void CouplingHaleUvlmNormalwashRomRom(benchmark::State& state) {
+  const HaleUvlmNw& h = HaleUvlmNw::get();
+  const double T = 4;
+  const auto t0 = std::chrono::steady_clock::now();
+  const coupling::TimeHistory hd = run_pulse(h.uvlm, h.s, h.fc, T);
+  const double direct = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double rom = 0;
+  long n = 0;
+  bool rom_ok = true;
+  coupling::TimeHistory hr;
+  for (auto _ : state) {
+    const auto t1 = std::chrono::steady_clock::now();
+    hr = run_pulse(h.nwarx, h.s, h.fc, T);
+    rom += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    rom_ok = rom_ok && hr.summary.ok() && hr.n_samples() == hd.n_samples();
+    benchmark::DoNotOptimize(hr);
+    ++n;
+  }
+  // Both runs completed the same number of steps on the same time samples (1 = yes).
+  const bool same = hd.summary.ok() && rom_ok && (hr.time - hd.time).lpNorm<Eigen::Infinity>() < 1e-9;
+  // amplitude_error: max over the moving modes of |q_rom − q_direct|_inf / |q_direct|_inf over the
+  // run (1 when the runs do not match); the chord mode, at rest in both (|q| < 1e-9 q_peak), is skipped.
+  double err = same ? 0.0 : 1.0, qpeak = 0;
+  if (same) {
+    qpeak = hd.q.lpNorm<Eigen::Infinity>();
+    for (int j = 0; j < h.s.n(); ++j) {
+      const double ref = hd.q.col(j).lpNorm<Eigen::Infinity>();
+      if (ref > 1e-9 * qpeak) err = std::max(err, (hr.q.col(j) - hd.q.col(j)).lpNorm<Eigen::Infinity>() / ref);
+    }
+  }
+  state.counters["runs_complete"] = same ? 1 : 0;
+  state.counters["steps"] = hd.n_samples() - 1;
+  state.counters["q_peak"] = qpeak;
+  state.counters["amplitude_error"] = err;
+  state.counters["validation_nrmse"] = h.validation_nrmse;
+  state.counters["pod_size"] = h.basis_size;
+  state.counters["direct_s"] = direct;
+  state.counters["rom_rom_s"] = rom / static_cast<double>(n);
+  state.counters["ratio_vs_direct"] = direct / (rom / static_cast<double>(n));
+}
+BENCHMARK(CouplingHaleUvlmNormalwashRomRom)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 void CouplingHaleLcoSweep40(benchmark::State& state) {
   const Hale& h = Hale::get();
