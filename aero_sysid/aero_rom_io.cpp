@@ -94,6 +94,12 @@ void write_aero_rom(const std::string& path, const AeroRom& rom, const std::stri
     const core::SurfaceKinematics& k = nw->kinematics();
     f.attr(g, "basis_size", static_cast<long long>(nw->basis_size()));
     f.attr(g, "n_panels", static_cast<long long>(k.n_panels()));
+    f.attr(g, "n_product_modes", static_cast<long long>(nw->product_modes().size()));
+    if (!nw->product_modes().empty()) {
+      Eigen::VectorXd pm(static_cast<Eigen::Index>(nw->product_modes().size()));
+      for (Eigen::Index i = 0; i < pm.size(); ++i) pm(i) = nw->product_modes()[static_cast<std::size_t>(i)];
+      f.write(g + "/product_modes", pm);
+    }
     f.write(g + "/basis", nw->basis());
     f.write(g + "/diagonal1", k.diagonal1);
     f.write(g + "/diagonal2", k.diagonal2);
@@ -249,10 +255,23 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       need(k.diagonal1_modes, 3 * static_cast<Eigen::Index>(np), ni, "/normalwash_arx/diagonal1_modes");
       const Eigen::MatrixXd P = f.read_matrix(g + "/basis");
       need(P, np, r, "/normalwash_arx/basis");
-      SampleInfo fi = info;  // the feature ARX's inputs are the r basis coordinates
+      const int npm = f.has_attr(g, "n_product_modes") ? size_attr(f, g, "n_product_modes", where) : 0;
+      std::vector<int> prod;
+      if (npm > 0) {
+        const Eigen::VectorXd pm = f.read_vector(g + "/product_modes");
+        if (pm.size() != npm)
+          throw InputError(fmt::format("{}: /normalwash_arx/product_modes has {} entries, n_product_modes is {}", where, pm.size(), npm));
+        for (Eigen::Index i = 0; i < pm.size(); ++i) {
+          if (!(pm(i) == std::round(pm(i)) && pm(i) >= 0 && pm(i) < ni))
+            throw InputError(fmt::format("{}: /normalwash_arx/product_modes must hold mode indices 0..{}, found {}", where, ni - 1, pm(i)));
+          prod.push_back(static_cast<int>(pm(i)));
+        }
+      }
+      SampleInfo fi = info;  // the feature ARX's inputs are [ξ; q'_l ξ …]
       fi.input_derivatives = 0;
       fi.mode_labels.clear();
-      return std::make_unique<NormalwashArxRom>(info, std::move(k), P, read_arx_group(g, fi, r));
+      return std::make_unique<NormalwashArxRom>(info, std::move(k), P, read_arx_group(g, fi, static_cast<Eigen::Index>(r) * (1 + npm)),
+                                                prod);
     }
     if (type == "narx") {
       return std::make_unique<NarxRom>(info, size_attr(f, "/narx", "na", where),

@@ -33,8 +33,11 @@
 //   /poly_narx/C [n_out, (L+1)·n_mon]  column j·n_mon + m ↔ φ_m(u_{k−j})
 // type = normalwash_arx (normalwash_arx.hpp: ξ = Pᵀ (w(q, q') − w(0, 0)), an ARX in ξ;
 //   time_base "reduced", input_derivatives 1)
-//   /normalwash_arx attributes: na, nb, feedthrough (0|1), structure, basis_size (r), n_panels
-//   /normalwash_arx/A [na·n_out, n_out], /normalwash_arx/B [(nb+1)·n_out, r]   as /arx/A, /arx/B, in ξ
+//   /normalwash_arx attributes: na, nb, feedthrough (0|1), structure, basis_size (r), n_panels,
+//               n_product_modes (n_p; absent = 0)
+//   /normalwash_arx/A [na·n_out, n_out], /normalwash_arx/B [(nb+1)·n_out, r·(1 + n_p)]   as /arx/A,
+//                 /arx/B, in the features [ξ; q'_l1 ξ; …]
+//   /normalwash_arx/product_modes [n_p]   0-based modes l of the products q'_l ξ (doubles; n_p > 0 only)
 //   /normalwash_arx/basis [n_panels, r]   orthonormal POD basis P of the panels' normalwash
 //   /normalwash_arx/diagonal1, /diagonal2 [n_panels, 3]   reference panel diagonals [m] (global axes)
 //   /normalwash_arx/diagonal1_modes, /diagonal2_modes, /collocation_modes [3·n_panels, n_inputs]

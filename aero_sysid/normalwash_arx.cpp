@@ -24,6 +24,15 @@ SampleInfo checked_info(SampleInfo info, const core::SurfaceKinematics& kin) {
   return info;
 }
 
+// [ξ; q'_l ξ for l in prod] with q' the rate half of u = [q; q'] (nm modes).
+Eigen::VectorXd with_products(const Eigen::VectorXd& xi, const Eigen::VectorXd& u, int nm, const std::vector<int>& prod) {
+  const Eigen::Index r = xi.size();
+  Eigen::VectorXd f(r * static_cast<Eigen::Index>(1 + prod.size()));
+  f.head(r) = xi;
+  for (std::size_t i = 0; i < prod.size(); ++i) f.segment(r * static_cast<Eigen::Index>(i + 1), r) = u(nm + prod[i]) * xi;
+  return f;
+}
+
 Eigen::VectorXd rest_normalwash(const core::SurfaceKinematics& kin) {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(kin.n_modes());
   return kin.normalwash(z, z);
@@ -31,13 +40,21 @@ Eigen::VectorXd rest_normalwash(const core::SurfaceKinematics& kin) {
 
 }  // namespace
 
-NormalwashArxRom::NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features)
+NormalwashArxRom::NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features,
+                                   std::vector<int> product_modes)
     : DiscreteRom(checked_info(std::move(info), kinematics), 2 * kinematics.n_modes(), features.n_outputs()),
-      kin_(std::move(kinematics)), P_(std::move(basis)), arx_(std::move(features)) {
+      kin_(std::move(kinematics)), P_(std::move(basis)), prod_(std::move(product_modes)), arx_(std::move(features)) {
   core::require_size(P_.rows(), kin_.n_panels(), "normalwash ARX: basis rows (one per panel)");
   if (P_.cols() == 0) throw InputError("normalwash ARX: empty normalwash basis");
   core::require_finite(P_, "normalwash ARX: basis");
-  core::require_size(arx_.n_inputs(), P_.cols(), "normalwash ARX: inputs of the feature ARX (one per basis vector)");
+  for (std::size_t i = 0; i < prod_.size(); ++i) {
+    if (prod_[i] < 0 || prod_[i] >= kin_.n_modes())
+      throw InputError(fmt::format("normalwash ARX: product mode {} is not one of the {} modes (0-based)", prod_[i], kin_.n_modes()));
+    for (std::size_t j = 0; j < i; ++j)
+      if (prod_[j] == prod_[i]) throw InputError(fmt::format("normalwash ARX: product mode {} given twice", prod_[i]));
+  }
+  core::require_size(arx_.n_inputs(), P_.cols() * static_cast<Eigen::Index>(1 + prod_.size()),
+                     "normalwash ARX: inputs of the feature ARX (basis size x (1 + product modes))");
   const double orth = (P_.transpose() * P_ - Eigen::MatrixXd::Identity(P_.cols(), P_.cols())).cwiseAbs().maxCoeff();
   if (!(orth < 1e-8))
     throw InputError(fmt::format("normalwash ARX: basis columns are not orthonormal (|PᵀP − I| = {:.3g})", orth));
@@ -48,13 +65,26 @@ NormalwashArxRom::NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kine
 }
 
 std::string NormalwashArxRom::name() const {
-  return fmt::format("normalwash ARX(na={}, nb={}, r={})", arx_.na(), arx_.nb(), basis_size());
+  return fmt::format("normalwash ARX(na={}, nb={}, r={}{})", arx_.na(), arx_.nb(), basis_size(),
+                     prod_.empty() ? "" : fmt::format(", {} product mode(s)", prod_.size()));
 }
 
-Eigen::VectorXd NormalwashArxRom::features(const Eigen::VectorXd& u) const {
+Eigen::VectorXd NormalwashArxRom::features(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian) const {
   core::require_size(u.size(), n_in_, "normalwash ARX: input [q; q']");
-  const int nm = kin_.n_modes();
-  return P_.transpose() * (kin_.normalwash(u.head(nm), u.tail(nm)) - w0_);
+  const int nm = kin_.n_modes(), r = basis_size();
+  const Eigen::VectorXd xi = P_.transpose() * (kin_.normalwash(u.head(nm), u.tail(nm)) - w0_);
+  const Eigen::VectorXd f = with_products(xi, u, nm, prod_);
+  if (jacobian) {
+    const Eigen::MatrixXd Jx = P_.transpose() * kin_.normalwash_jacobian(u.head(nm), u.tail(nm));
+    jacobian->resize(f.size(), n_in_);
+    jacobian->topRows(r) = Jx;
+    for (std::size_t i = 0; i < prod_.size(); ++i) {
+      auto rows = jacobian->middleRows(r * static_cast<Eigen::Index>(i + 1), r);
+      rows = u(nm + prod_[i]) * Jx;
+      rows.col(nm + prod_[i]) += xi;
+    }
+  }
+  return f;
 }
 
 void NormalwashArxRom::reset_state() {
@@ -62,19 +92,34 @@ void NormalwashArxRom::reset_state() {
   last_u_ = Eigen::VectorXd::Zero(n_in_);
 }
 
+namespace {
+bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.size() == b.size() && a == b; }
+}  // namespace
+
+const Eigen::VectorXd& NormalwashArxRom::cached_features(const Eigen::VectorXd& u) const {
+  if (!same(u, f_u_)) {
+    f_ = features(u);
+    f_u_ = u;
+  }
+  return f_;
+}
+
 Eigen::VectorXd NormalwashArxRom::predict(const Eigen::VectorXd& u) const {
   last_u_ = u;
-  return arx_.predict(features(u));
+  return arx_.predict(cached_features(u));
 }
 
 void NormalwashArxRom::commit(const Eigen::VectorXd& u, const Eigen::VectorXd& y) {
   last_u_ = u;
-  arx_.commit(features(u), y);
+  arx_.commit(cached_features(u), y);
 }
 
 Eigen::MatrixXd NormalwashArxRom::direct_term() const {
-  const int nm = kin_.n_modes();
-  return arx_.direct_term() * (P_.transpose() * kin_.normalwash_jacobian(last_u_.head(nm), last_u_.tail(nm)));
+  if (!same(last_u_, j_u_)) {
+    features(last_u_, &j_);
+    j_u_ = last_u_;
+  }
+  return arx_.direct_term() * j_;
 }
 
 ArxRom NormalwashArxRom::linear_part() const {
@@ -82,7 +127,7 @@ ArxRom NormalwashArxRom::linear_part() const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(nm);
   const Eigen::MatrixXd J0 = P_.transpose() * kin_.normalwash_jacobian(z, z);
   std::vector<Eigen::MatrixXd> B;
-  for (const auto& b : arx_.B()) B.push_back(b * J0);
+  for (const auto& b : arx_.B()) B.push_back(b.leftCols(basis_size()) * J0);  // q'_l ξ is second order at rest
   return ArxRom(info_, arx_.A(), std::move(B), arx_.has_feedthrough(), arx_.structure());
 }
 
@@ -121,52 +166,45 @@ Eigen::MatrixXd normalwash_history(const Sequence& s, const core::SurfaceKinemat
   return W;
 }
 
-// The same records with the features ξ = Pᵀ (w − w0) as inputs.
-DataSet feature_data(const DataSet& d, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0, const Eigen::MatrixXd& P) {
+// The same records with the features [ξ; q'_l ξ …], ξ = Pᵀ (w − w0), as inputs.
+DataSet feature_data(const DataSet& d, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0, const Eigen::MatrixXd& P,
+                     const std::vector<int>& prod) {
   DataSet f = d;
   f.input_derivatives = 0;
   f.mode_labels.clear();
-  for (int i = 0; i < P.cols(); ++i) f.mode_labels.push_back("xi" + std::to_string(i + 1));
+  const int nm = kin.n_modes();
+  for (std::size_t l = 0; l <= prod.size(); ++l)
+    for (int i = 0; i < P.cols(); ++i)
+      f.mode_labels.push_back(l == 0 ? "xi" + std::to_string(i + 1)
+                                     : "qp" + std::to_string(prod[l - 1] + 1) + "_xi" + std::to_string(i + 1));
   for (auto& s : f.sequences) {
-    s.u = normalwash_history(s, kin, w0) * P;
+    const Eigen::MatrixXd X = normalwash_history(s, kin, w0) * P;
+    Eigen::MatrixXd F(X.rows(), P.cols() * static_cast<Eigen::Index>(1 + prod.size()));
+    for (Eigen::Index k = 0; k < X.rows(); ++k)
+      F.row(k) = with_products(X.row(k).transpose(), s.u.row(k).transpose(), nm, prod).transpose();
+    s.u = F;
     s.du.resize(0, 0);
     s.ddu.resize(0, 0);
   }
   return f;
 }
 
-// Largest in-plane (chordwise/spanwise) surface speed per unit U over the records, |Φc∥ q'| / b at
-// the collocation points, and the mode contributing most to it. The UVLM's loads carry a
-// surface-velocity term (v_surface · τ) ΔΓ, bilinear in q' and the circulation, that this model's
-// input map does not represent; it matters when that speed is a sizeable fraction of U (a
-// chord-bending mode). Measured on data/flow/hale_uvlm.yaml (5 modes, chord 1 among them): a sine
-// of q = 0.5 at 25 rad/s is followed to 0.02 % NRMSE when the records leave the chord mode at
-// rest, 4-8 % when they move it at RMS 0.2-0.4.
-std::pair<double, int> in_plane_speed(const DataSet& d, const core::SurfaceKinematics& kin) {
+// Largest in-plane (chordwise/spanwise) surface speed per unit U over the records, per mode:
+// max |Φc∥_l q'_l| / b at the collocation points. The UVLM's loads carry a surface-velocity term
+// (v_surface · τ) ΔΓ, bilinear in q' and the circulation, outside the normalwash; it matters when
+// that speed is a sizeable fraction of U (a chord-bending mode). Measured on data/flow/hale_uvlm.yaml
+// (5 modes, chord 1 among them): docs/aero_sysid.md "Normalwash ARX".
+Eigen::VectorXd in_plane_speed(const DataSet& d, const core::SurfaceKinematics& kin) {
   const int nm = kin.n_modes(), n = kin.n_panels();
-  Eigen::MatrixXd par(3 * n, nm);  // in-plane part of the collocation modes
+  Eigen::VectorXd shape = Eigen::VectorXd::Zero(nm);  // largest in-plane collocation displacement per unit q_l
   for (int p = 0; p < n; ++p) {
     const Eigen::Vector3d n0 = Eigen::Vector3d(kin.diagonal1.row(p)).cross(Eigen::Vector3d(kin.diagonal2.row(p))).normalized();
     const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - n0 * n0.transpose();
-    par.middleRows(3 * p, 3) = proj * kin.collocation_modes.middleRows(3 * p, 3);
+    shape = shape.cwiseMax((proj * kin.collocation_modes.middleRows(3 * p, 3)).colwise().norm().transpose());
   }
-  double worst = 0;
-  int mode = -1;
-  for (const auto& s : d.sequences)
-    for (int k = 0; k < s.n_samples(); ++k) {
-      const Eigen::VectorXd qp = s.u.row(k).tail(nm).transpose();
-      const Eigen::VectorXd v = par * qp / kin.semichord;
-      for (int p = 0; p < n; ++p) {
-        const double sp = v.segment<3>(3 * p).norm();
-        if (sp > worst) {
-          worst = sp;
-          Eigen::Index m = 0;
-          (par.middleRows(3 * p, 3).array().rowwise() * qp.transpose().array()).matrix().colwise().norm().maxCoeff(&m);
-          mode = static_cast<int>(m);
-        }
-      }
-    }
-  return {worst, mode};
+  Eigen::VectorXd rate = Eigen::VectorXd::Zero(nm);  // largest |q'_l|
+  for (const auto& s : d.sequences) rate = rate.cwiseMax(s.u.rightCols(nm).cwiseAbs().colwise().maxCoeff().transpose());
+  return shape.cwiseProduct(rate) / kin.semichord;
 }
 
 }  // namespace
@@ -179,14 +217,29 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   check_modal_data(train, kin, "training");
   check_modal_data(validation, kin, "validation");
   const Eigen::VectorXd w0 = rest_normalwash(kin);
-  if (const auto [speed, m] = in_plane_speed(train, kin); speed > 1e-3) {
-    const std::string name = m < static_cast<int>(train.mode_labels.size()) ? train.mode_labels[static_cast<std::size_t>(m)]
-                                                                             : "mode " + std::to_string(m + 1);
-    core::log_warn("normalwash ARX: the training records move the surface in its own plane (chordwise/spanwise) at up to "
-                   "{:.2g} % of U, mostly through {}; the flow model's loads then carry a surface-velocity x circulation "
-                   "term this model does not represent, so expect errors of that order at large rates of that mode "
-                   "(docs/aero_sysid.md \"Normalwash ARX\"); leave it at rest in the records if it is not needed",
-                   100 * speed, name);
+  // Modes moving the surface in its plane at more than 0.1 % of U: product features, or a warning.
+  std::vector<int> prod;
+  std::string names;
+  const Eigen::VectorXd speed = in_plane_speed(train, kin);
+  for (int m = 0; m < kin.n_modes(); ++m)
+    if (speed(m) > 1e-3) {
+      prod.push_back(m);
+      names += fmt::format("{}{} ({:.2g} % of U)", names.empty() ? "" : ", ",
+                           m < static_cast<int>(train.mode_labels.size()) ? train.mode_labels[static_cast<std::size_t>(m)]
+                                                                          : "mode " + std::to_string(m + 1),
+                           100 * speed(m));
+    }
+  if (!prod.empty() && o.in_plane_products)
+    core::log_info("normalwash ARX: mode(s) {} move the surface in its own plane; their surface-velocity x circulation load "
+                   "term is modelled approximately by the products q'_l xi (docs/aero_sysid.md \"Normalwash ARX\")",
+                   names);
+  if (!prod.empty() && !o.in_plane_products) {
+    core::log_warn("normalwash ARX: the training records move the surface in its own plane (chordwise/spanwise) through {}; "
+                   "the flow model's loads then carry a surface-velocity x circulation term this model does not represent "
+                   "without its product features, so expect errors of that order at large rates of those modes "
+                   "(docs/aero_sysid.md \"Normalwash ARX\")",
+                   names);
+    prod.clear();
   }
   // POD of the training normalwash: eigen-decomposition of the panel Gram matrix WᵀW.
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kin.n_panels(), kin.n_panels());
@@ -209,14 +262,14 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   fit.singular_values = lam.cwiseSqrt();
   fit.discarded_energy = (total - lam.head(r).sum()) / total;
   const Eigen::MatrixXd P = es.eigenvectors().rowwise().reverse().leftCols(r);
-  const DataSet ft = feature_data(train, kin, w0, P), fv = feature_data(validation, kin, w0, P);
+  const DataSet ft = feature_data(train, kin, w0, P, prod), fv = feature_data(validation, kin, w0, P, prod);
   ArxOrderResult best = select_arx_order(ft, fv, o.search);
   fit.candidates = std::move(best.candidates);
   fit.summary = best.best.summary;
   fit.train_one_step = best.best.train_one_step;
   fit.validation = best.best.validation;
   if (!best.best.rom) return fit;
-  fit.rom = std::make_shared<NormalwashArxRom>(SampleInfo::from(train), kin, P, *best.best.rom);
+  fit.rom = std::make_shared<NormalwashArxRom>(SampleInfo::from(train), kin, P, *best.best.rom, prod);
   fit.summary.message = fmt::format("{}: POD basis of {} of {} panels' normalwash (discarded energy {:.2e}); {}", fit.rom->name(), r,
                                     kin.n_panels(), fit.discarded_energy, fit.summary.message);
   return fit;

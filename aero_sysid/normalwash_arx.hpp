@@ -12,9 +12,14 @@
 // (and a small bilinear surface-velocity term of the loads); an ARX in ξ keeps the wake
 // dynamics linear and identified, and the nonlinearity exact, where monomials of q
 // (poly_narx.hpp) must approximate a rational function over the whole LCO range.
-// Linearisation about rest: the ARX with B_j Pᵀ ∂w/∂u(0) (`linear_part()`), so the linear
-// flutter point follows from the same model. Feed-through is exact for the coupling's Newton
-// iteration (direct_term = B_0 Pᵀ ∂w/∂u at the current input).
+// In-plane surface motion (a chord-bending mode l) adds a load term (v_surface · τ) ΔΓ, bilinear
+// in q'_l and the circulation, that is outside w. With `product_modes` the features also carry
+// the products q'_l ξ for those modes — exact if the circulation followed ξ without lag, an
+// approximation otherwise (measured on the HALE chord mode: 4–8 % NRMSE → 0.5–1.4 %, see
+// docs/aero_sysid.md). The products vanish to second order at rest.
+// Linearisation about rest: the ARX with B_j Pᵀ ∂w/∂u(0) on the ξ columns (`linear_part()`), so
+// the linear flutter point follows from the same model. Feed-through is exact for the coupling's
+// Newton iteration (direct_term = B_0 ∂features/∂u at the current input).
 #include <memory>
 #include <vector>
 
@@ -27,9 +32,11 @@ namespace aerorom::sysid {
 class NormalwashArxRom : public DiscreteRom {
  public:
   // info: reduced time base, input_derivatives = 1 (u = [q; q']); basis: n_panels x r,
-  // orthonormal columns; features: an ARX with r inputs (ξ) and the GAF outputs. InputError for
-  // mismatched sizes or another time base.
-  NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features);
+  // orthonormal columns; product_modes: distinct 0-based modes l whose q'_l ξ are features too;
+  // features: an ARX with r (1 + product_modes.size()) inputs [ξ; q'_l1 ξ; …] and the GAF
+  // outputs. InputError for mismatched sizes, a bad mode index or another time base.
+  NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kinematics, Eigen::MatrixXd basis, ArxRom features,
+                   std::vector<int> product_modes = {});
   std::string name() const override;
   std::unique_ptr<core::AeroModel> clone() const override { return std::make_unique<NormalwashArxRom>(*this); }
 
@@ -39,13 +46,15 @@ class NormalwashArxRom : public DiscreteRom {
 
   // The linearisation about rest: an ARX in u = [q; q'].
   ArxRom linear_part() const;
-  // ξ (r) of an input u = [q; q'].
-  Eigen::VectorXd features(const Eigen::VectorXd& u) const;
+  // The feature ARX's input [ξ; q'_l ξ …] (r (1 + n_products)) of an input u = [q; q'], and its
+  // Jacobian with respect to u (when `jacobian` is given).
+  Eigen::VectorXd features(const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian = nullptr) const;
 
   const core::SurfaceKinematics& kinematics() const { return kin_; }
   const Eigen::MatrixXd& basis() const { return P_; }
   const ArxRom& feature_arx() const { return arx_; }
   int basis_size() const { return static_cast<int>(P_.cols()); }
+  const std::vector<int>& product_modes() const { return prod_; }
 
  protected:
   void reset_state() override;
@@ -55,9 +64,15 @@ class NormalwashArxRom : public DiscreteRom {
  private:
   core::SurfaceKinematics kin_;
   Eigen::MatrixXd P_;
+  std::vector<int> prod_;
   Eigen::VectorXd w0_;  // normalwash at rest
   ArxRom arx_;
   mutable Eigen::VectorXd last_u_;  // input of the last predict()/commit(), for direct_term()
+  // The coupling evaluates the same input several times per step (predict, direct_term, commit):
+  // the features and their Jacobian at the last input they were computed for.
+  mutable Eigen::VectorXd f_u_, f_, j_u_;
+  mutable Eigen::MatrixXd j_;
+  const Eigen::VectorXd& cached_features(const Eigen::VectorXd& u) const;
 };
 
 struct NormalwashArxOptions {
@@ -68,6 +83,9 @@ struct NormalwashArxOptions {
   // energy (Σ of the squared singular values left out / total) is <= basis_tolerance.
   int basis_size = 0;
   double basis_tolerance = 1e-8;
+  // Product features q'_l ξ for every mode l whose in-plane surface speed in the training records
+  // exceeds 0.1 % of U (a warning names them); false: none (the fit then only warns).
+  bool in_plane_products = true;
   void validate() const;  // InputError naming the bad option
 };
 

@@ -206,6 +206,7 @@ TrainResult train_rom(const std::vector<GafRecord>& records, const std::vector<G
       j["discarded_energy"] = fit.discarded_energy;
       if (fit.rom) {
         j["basis_size"] = fit.rom->basis_size();
+        j["product_modes"] = fit.rom->product_modes();
         j["na"] = fit.rom->feature_arx().na();
         j["nb"] = fit.rom->feature_arx().nb();
         j["pole_radius"] = fit.rom->feature_arx().spectral_radius();

@@ -7,9 +7,6 @@
 namespace aerorom::core {
 namespace {
 using Vec3 = Eigen::Vector3d;
-using Block3 = Eigen::Block<const Eigen::MatrixXd, 3, Eigen::Dynamic>;
-
-Block3 rows3(const Eigen::MatrixXd& m, int p) { return m.block<3, Eigen::Dynamic>(3 * p, 0, 3, m.cols()); }
 }  // namespace
 
 void SurfaceKinematics::validate() const {
@@ -37,16 +34,20 @@ void SurfaceKinematics::validate() const {
   }
 }
 
+// Both functions run on every coupling iteration of a ROM-ROM step, so the displaced diagonals and
+// collocation velocities of all panels come from three matrix-vector products, and the per-panel
+// work is fixed-size.
 Eigen::VectorXd SurfaceKinematics::normalwash(const Eigen::VectorXd& q, const Eigen::VectorXd& qp) const {
   require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
   require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
   const int n = n_panels();
+  const Eigen::VectorXd D1q = diagonal1_modes * q, D2q = diagonal2_modes * q, Vc = collocation_modes * qp;
   Eigen::VectorXd w(n);
   for (int p = 0; p < n; ++p) {
-    const Vec3 d1 = diagonal1.row(p).transpose() + rows3(diagonal1_modes, p) * q;
-    const Vec3 d2 = diagonal2.row(p).transpose() + rows3(diagonal2_modes, p) * q;
+    const Vec3 d1 = diagonal1.row(p).transpose() + D1q.segment<3>(3 * p);
+    const Vec3 d2 = diagonal2.row(p).transpose() + D2q.segment<3>(3 * p);
     const Vec3 v = d1.cross(d2);
-    const Vec3 rel = Vec3::UnitX() - rows3(collocation_modes, p) * qp / semichord;
+    const Vec3 rel = Vec3::UnitX() - Vc.segment<3>(3 * p) / semichord;
     w(p) = -rel.dot(v) / v.norm();  // a collapsed panel gives NaN: the coupling reports it as non-finite
   }
   return w;
@@ -56,20 +57,27 @@ Eigen::MatrixXd SurfaceKinematics::normalwash_jacobian(const Eigen::VectorXd& q,
   require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
   require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
   const int n = n_panels(), nm = n_modes();
+  const Eigen::VectorXd D1q = diagonal1_modes * q, D2q = diagonal2_modes * q, Vc = collocation_modes * qp;
   Eigen::MatrixXd J(n, 2 * nm);
   for (int p = 0; p < n; ++p) {
-    const Vec3 d1 = diagonal1.row(p).transpose() + rows3(diagonal1_modes, p) * q;
-    const Vec3 d2 = diagonal2.row(p).transpose() + rows3(diagonal2_modes, p) * q;
+    const Vec3 d1 = diagonal1.row(p).transpose() + D1q.segment<3>(3 * p);
+    const Vec3 d2 = diagonal2.row(p).transpose() + D2q.segment<3>(3 * p);
     const Vec3 v = d1.cross(d2);
     const double len = v.norm();
     const Vec3 nrm = v / len;
-    const Vec3 rel = Vec3::UnitX() - rows3(collocation_modes, p) * qp / semichord;
-    // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2; w = −rel · n.
-    const Vec3 g = -(rel - nrm * nrm.dot(rel)) / len;  // ∂w/∂v
+    const Vec3 rel = Vec3::UnitX() - Vc.segment<3>(3 * p) / semichord;
+    // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2, w = −rel · n; with g = ∂w/∂v,
+    // g · (dd1 × d2) = dd1 · (d2 × g) and g · (d1 × dd2) = dd2 · (g × d1).
+    const Vec3 g = -(rel - nrm * nrm.dot(rel)) / len;
+    const Vec3 e1 = d2.cross(g), e2 = g.cross(d1), c = nrm / semichord;
     for (int m = 0; m < nm; ++m) {
-      const Vec3 dv = Vec3(rows3(diagonal1_modes, p).col(m)).cross(d2) + d1.cross(Vec3(rows3(diagonal2_modes, p).col(m)));
-      J(p, m) = g.dot(dv);
-      J(p, nm + m) = nrm.dot(Vec3(rows3(collocation_modes, p).col(m))) / semichord;
+      double jq = 0, jr = 0;
+      for (int a = 0; a < 3; ++a) {
+        jq += e1(a) * diagonal1_modes(3 * p + a, m) + e2(a) * diagonal2_modes(3 * p + a, m);
+        jr += c(a) * collocation_modes(3 * p + a, m);
+      }
+      J(p, m) = jq;
+      J(p, nm + m) = jr;
     }
   }
   return J;

@@ -28,7 +28,7 @@ struct TrainArgs {
       quadratic_basis = 4, n_lags = 4, derivatives = 0, degree = 3, nonlinear_lags = 0, linear_records = 0;
   unsigned seed = 1;
   bool no_feedthrough = false, allow_unstable = false, optimise_lags = false, json = false, no_d2 = false, odd_only = false,
-       output_error = false, hammerstein = false;
+       output_error = false, hammerstein = false, no_in_plane_products = false;
 };
 
 std::pair<int, int> two_ints(const std::string& s, const std::string& what) {
@@ -93,6 +93,8 @@ const Registrar reg(
       sub.add_option("--pod-size", a->pod_size, "normalwash_arx: POD basis size of the panel normalwash (default 0: by --pod-tolerance)");
       sub.add_option("--pod-tolerance", a->pod_tolerance,
                      "normalwash_arx: largest discarded share of the training normalwash energy (default 1e-8)");
+      sub.add_flag("--no-in-plane-products", a->no_in_plane_products,
+                   "normalwash_arx: no product features q'_l xi for modes moving the surface in its plane (then only a warning)");
       sub.add_option("--volterra-order", a->volterra_order, "Volterra order 1 | 2 (default 2)");
       sub.add_option("--pole", a->pole, "Volterra Laguerre pole a in (0,1) (default: chosen by validation)");
       sub.add_option("--basis", a->basis, "Volterra Laguerre functions L (default: chosen)");
@@ -179,8 +181,9 @@ const Registrar reg(
                                    ") has no fixed lifting surface; use a UVLM with surface: fixed, or another --model");
           o.normalwash_arx.basis_size = a->pod_size;
           o.normalwash_arx.basis_tolerance = a->pod_tolerance;
-        } else if (!a->flow.empty() || !a->modes_file.empty()) {
-          throw core::InputError("train: --flow/--modes apply to --model normalwash_arx only");
+          o.normalwash_arx.in_plane_products = !a->no_in_plane_products;
+        } else if (!a->flow.empty() || !a->modes_file.empty() || a->no_in_plane_products) {
+          throw core::InputError("train: --flow, --modes and --no-in-plane-products apply to --model normalwash_arx only");
         }
         o.volterra.order = a->volterra_order;
         o.volterra.pole = a->pole;

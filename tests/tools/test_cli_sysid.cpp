@@ -161,8 +161,9 @@ TEST(CliSysid, PolyNarxRecoversAKnownSystem) {
 // driven by the panel normalwash (cfd/uvlm.hpp), so the normalwash ARX — that exact input map and
 // an identified ARX — follows it at amplitudes where the displaced normals make it nonlinear,
 // while an ARX in [q, q'] of the same orders and records cannot. The chord mode (mode 4) stays
-// (nearly) at rest: its in-plane surface velocity adds a load term the model does not represent, and moving
-// it draws the fit's warning (docs/aero_sysid.md "Normalwash ARX"; measured 4-8 % then).
+// (nearly) at rest there: its in-plane surface velocity adds a load term outside the normalwash;
+// a second part moves it and checks the product features that approximate that term against the
+// fit without them (docs/aero_sysid.md "Normalwash ARX").
 TEST(CliSysid, NormalwashArxFollowsTheUvlmAtLargeAmplitude) {
   const std::string flow = std::string(AERO_DATA_DIR) + "/flow/hale_uvlm.yaml";
   // The chord mode barely moves (1e-4: in-plane speed < 0.1 % of U, no warning; not 0, so the
@@ -192,24 +193,44 @@ TEST(CliSysid, NormalwashArxFollowsTheUvlmAtLargeAmplitude) {
   EXPECT_LE(jt.at("discarded_energy").get<double>(), 1e-8);
   EXPECT_LT(jt.at("validation_max_nrmse").get<double>(), 0.005);  // measured 9e-4
   ASSERT_EQ(run("train " + train + "--model arx --derivatives 1 --orders 11,12 --ridge 1e-10 -o " + lin).code, 0);
-  auto worst = [&](const std::string& rom) {
-    const CliRun v = run("validate " + rom + " " + sine + " --no-plot --json");
+  auto worst = [&](const std::string& rom, const std::string& rec) {
+    const CliRun v = run("validate " + rom + " " + rec + " --no-plot --json");
     EXPECT_EQ(v.code, 0) << v.out << v.err;
     const nlohmann::json j = nlohmann::json::parse(v.out);
     double e = 0;
     for (const auto& o : j.at("outputs")) e = std::max(e, o.at("nrmse").get<double>());
     return e;
   };
-  const double e_nw = worst(nw), e_arx = worst(lin);
+  const double e_nw = worst(nw, sine), e_arx = worst(lin, sine);
   std::printf("UVLM sine q = 0.5 (not trained on), worst-output NRMSE: normalwash ARX %.2e, ARX %.2e\n", e_nw, e_arx);
   EXPECT_LT(e_nw, 0.005);       // measured 2e-4
   EXPECT_GT(e_arx, 10 * e_nw);  // measured 0.08
-  // Moving the chord mode in the records draws the warning.
-  const std::string chord = tmp("uvlm_chord.h5");
-  ASSERT_EQ(run("record " + flow + " --signal random --amplitude 0.2 --frequencies 50 --duration 2 -o " + chord).code, 0);
-  const CliRun tw = run("train " + chord + " --model normalwash_arx --flow " + flow + " --orders 2,2 -o " + tmp("x.h5"));
-  EXPECT_NE(tw.err.find("own plane"), std::string::npos) << tw.err;
-  EXPECT_NE(tw.err.find("through mode4"), std::string::npos) << tw.err;
+  // The chord mode moving in the records: the fit adds the product features q'_4 ξ for it (an
+  // approximation of the in-plane surface-velocity load term), or, with --no-in-plane-products,
+  // only warns. Both against a sine that moves it too (q = 0.5 on every mode).
+  std::string chord_train;
+  for (const char* amplitude : {"0.01", "0.2", "0.4"}) {
+    const std::string r = tmp(std::string("uvlm_chord_") + amplitude + ".h5");
+    ASSERT_EQ(run("record " + flow + " --signal random --amplitude " + amplitude + " --frequencies 50 --duration 12 --seed " +
+                  std::to_string(seed++) + " -o " + r).code, 0);
+    chord_train += r + " ";
+  }
+  const std::string chord_sine = tmp("uvlm_chord_sine.h5");
+  ASSERT_EQ(run("record " + flow + " --signal sine --amplitude 0.5 --frequencies 25 --duration 3 -o " + chord_sine).code, 0);
+  const CliRun tp = run("train " + chord_train + "--model normalwash_arx --flow " + flow + " --orders 11,12 --ridge 1e-10 -o " +
+                        tmp("nw_prod.h5") + " --json");
+  ASSERT_EQ(tp.code, 0) << tp.err;
+  EXPECT_NE(tp.err.find("modelled approximately by the products"), std::string::npos) << tp.err;
+  EXPECT_EQ(nlohmann::json::parse(tp.out).at("product_modes"), nlohmann::json::array({3}));
+  const CliRun tn = run("train " + chord_train + "--model normalwash_arx --flow " + flow +
+                        " --orders 11,12 --ridge 1e-10 --no-in-plane-products -o " + tmp("nw_noprod.h5"));
+  ASSERT_EQ(tn.code, 0) << tn.err;
+  EXPECT_NE(tn.err.find("own plane"), std::string::npos) << tn.err;
+  EXPECT_NE(tn.err.find("mode4"), std::string::npos) << tn.err;
+  const double e_prod = worst(tmp("nw_prod.h5"), chord_sine), e_noprod = worst(tmp("nw_noprod.h5"), chord_sine);
+  std::printf("chord mode moving, sine q = 0.5: normalwash ARX with products %.2e, without %.2e\n", e_prod, e_noprod);
+  EXPECT_LT(e_prod, 0.5 * e_noprod);  // measured 0.014 vs 0.08
+  EXPECT_LT(e_prod, 0.04);  // measured 0.025
   // User mistakes (exit 2): no --flow; a flow model without a fixed lifting surface; --flow for
   // another model; q'' inputs.
   const std::string base = "train " + train + "--orders 2,2 -o " + tmp("x.h5");
