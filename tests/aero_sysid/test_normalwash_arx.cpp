@@ -2,7 +2,8 @@
 //
 // Reference system: a NormalwashArxRom built by hand (P = I, a known stable ARX in the full
 // normalwash of a 2 x 2-panel lattice with a twist and a bending mode on a plate at incidence
-// (mode shapes along its normal: in-plane surface motion draws a warning, irrelevant here),
+// (mode shapes along its normal: no in-plane surface motion, so no product features; those
+// have their own reference system further down),
 // so w(0) ≠ 0 and w is markedly nonlinear: tip slopes up to ~0.6), driven by sums of sines
 // whose q' is analytic. The model class contains it (with r = n_panels, Pᵀ is invertible), so
 // the fit must reproduce it to rounding: limits 1e-9 (coefficients) and 1e-10 (free-run NRMSE
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <random>
 #include <unistd.h>
 
@@ -22,6 +24,7 @@
 #include "aero_sysid/normalwash_arx.hpp"
 #include "core/error.hpp"
 #include "core/h5.hpp"
+#include "core/log.hpp"
 
 using namespace aerorom;
 using namespace aerorom::sysid;
@@ -132,7 +135,8 @@ Eigen::MatrixXd input_of(const Motion& m) {
 }
 
 // A GAF record of the reference driven by `m` (physical time at U, b; q̇ = (U/b) q').
-GafRecord record(NormalwashArxRom& ref, const Motion& m, const std::string& signal) {
+GafRecord record(NormalwashArxRom& ref, const Motion& m, const std::string& signal,
+                 const std::vector<std::string>& labels = {"twist", "bend"}) {
   GafRecord r;
   const Eigen::Index n = m.q.rows();
   const double f = kU / kB;
@@ -143,7 +147,7 @@ GafRecord record(NormalwashArxRom& ref, const Motion& m, const std::string& sign
   r.gaf = ref.simulate(input_of(m));
   r.condition = {kU, 1.225, 0};
   r.semichord = kB;
-  r.mode_labels = {"twist", "bend"};
+  r.mode_labels = labels;
   r.model = "normalwash-arx-reference";
   r.signal = signal;
   return r;
@@ -153,15 +157,15 @@ struct Data {
   DataSet train, validation, unseen;
   Motion unseen_motion;
 };
-Data data(NormalwashArxRom& ref) {
+Data data(NormalwashArxRom& ref, const std::vector<std::string>& labels = {"twist", "bend"}) {
   Data d;
   d.train = with_derivative_inputs(
-      make_dataset({record(ref, sines(500, 0.15, 1), "amp 0.15"), record(ref, sines(500, 0.35, 2), "amp 0.35"),
-                    record(ref, sines(500, 0.6, 3), "amp 0.6")}),
+      make_dataset({record(ref, sines(500, 0.15, 1), "amp 0.15", labels), record(ref, sines(500, 0.35, 2), "amp 0.35", labels),
+                    record(ref, sines(500, 0.6, 3), "amp 0.6", labels)}),
       1);
-  d.validation = with_derivative_inputs(make_dataset({record(ref, sines(400, 0.5, 4), "validation")}), 1);
+  d.validation = with_derivative_inputs(make_dataset({record(ref, sines(400, 0.5, 4), "validation", labels)}), 1);
   d.unseen_motion = sines(600, 0.55, 5);
-  d.unseen = with_derivative_inputs(make_dataset({record(ref, d.unseen_motion, "unseen")}), 1);
+  d.unseen = with_derivative_inputs(make_dataset({record(ref, d.unseen_motion, "unseen", labels)}), 1);
   return d;
 }
 
@@ -208,6 +212,7 @@ TEST(NormalwashArx, RecoversAKnownModelExactly) {
   const NormalwashArxFit f = fit_normalwash_arx(d.train, d.validation, ref.kinematics(), exact_orders());
   ASSERT_TRUE(f.summary.ok()) << f.summary.message;
   ASSERT_TRUE(f.rom);
+  EXPECT_TRUE(f.rom->product_modes().empty());  // mode shapes along the normal: no in-plane motion, no products
   EXPECT_EQ(f.rom->basis_size(), 4);
   EXPECT_EQ(f.rom->feature_arx().na(), 2);
   EXPECT_EQ(f.rom->feature_arx().nb(), 2);
@@ -363,8 +368,10 @@ TEST(NormalwashArx, DirectTermMatchesCentralDifferencesOfAdvance) {
 namespace {
 // Writes a normalwash_arx file by hand (the layout of aero_rom_io.hpp) from `rom`, with the
 // basis, its size attribute and diagonal2 replaceable — to damage one thing at a time.
+// n_product_modes / product_modes: written when given (omitted: the layout before product modes).
 void write_by_hand(const std::string& path, const NormalwashArxRom& rom, const Eigen::MatrixXd& basis, long long basis_size,
-                   const Eigen::MatrixXd& diagonal2) {
+                   const Eigen::MatrixXd& diagonal2, std::optional<long long> n_product_modes = std::nullopt,
+                   const std::optional<Eigen::VectorXd>& product_modes = std::nullopt) {
   auto f = core::h5::File::create(path);
   const SampleInfo& s = rom.sample_info();
   f.set_format("aerorom.aero_rom", 1);
@@ -397,6 +404,8 @@ void write_by_hand(const std::string& path, const NormalwashArxRom& rom, const E
   f.write(g + "/B", stack(a.B()));
   f.attr(g, "basis_size", basis_size);
   f.attr(g, "n_panels", static_cast<long long>(rom.kinematics().n_panels()));
+  if (n_product_modes) f.attr(g, "n_product_modes", *n_product_modes);
+  if (product_modes) f.write(g + "/product_modes", *product_modes);
   f.write(g + "/basis", basis);
   f.write(g + "/diagonal1", rom.kinematics().diagonal1);
   f.write(g + "/diagonal2", diagonal2);
@@ -540,5 +549,376 @@ TEST(NormalwashArx, MisuseIsAnInputError) {
   EXPECT_ERROR_NAMES(NormalwashArxRom(labels, k, I, fa), "mode labels");
   EXPECT_ERROR_NAMES(NormalwashArxRom(sample_info(), k3, Eigen::MatrixXd::Identity(4, 4), fa), "mode labels");
   // features() of an input of the wrong size.
+  EXPECT_ERROR_NAMES(ref.features(Eigen::VectorXd::Zero(3)), "input [q; q']");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Product features q'_l ξ (modes that move the surface in its own plane).
+//
+// Reference system: as above, with mode 1 a "chord" mode whose collocation points move in the
+// plate's plane (along its chordwise tangent, x (1 + y) per unit q, plus a small normal part so
+// that it also changes w at first order), and a hand-built NormalwashArxRom with
+// product_modes = {1}: y_k = Σ A_i y_{k−i} + Σ_j (B_j (w_{k−j} − w0) + C_j q'_{1,k−j} (w_{k−j} − w0)).
+// Again the model class contains it (r = n_panels), so the fit reproduces it to rounding
+// (limit 1e-10 NRMSE on an unseen record, the ~1e-13 floor far below, any modelling error far
+// above: without the products the same data miss by > 1e-3).
+namespace {
+
+const Vec3 kTangent = Vec3(1, 0, -kIncidence).normalized();  // chordwise, in the plate's plane
+const ModeShape kChord = [](double x, double y) { return Vec3(0.4 * x * (1 + y) * kTangent + 0.3 * (x - 0.5) * y * kNormal); };
+
+core::SurfaceKinematics chord_kinematics() { return lattice(2, 2, 1.0, {kTwist, kChord}); }
+
+SampleInfo chord_info() {
+  SampleInfo info = sample_info();
+  info.mode_labels = {"twist", "chord"};
+  return info;
+}
+
+// An orthonormal n x r basis (QR of a seeded random matrix); r = n with seed 0: the identity.
+Eigen::MatrixXd orthonormal(int n, int r, unsigned seed) {
+  if (seed == 0) return Eigen::MatrixXd::Identity(n, r);
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> nd;
+  Eigen::MatrixXd M(n, r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < n; ++i) M(i, j) = nd(gen);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(n, r);
+}
+
+// The product reference: diagonal ARX(2, 2) with feed-through (poles as reference_model()),
+// B_j (2 x r (1 + products)) seeded in [−1, 1], the product columns scaled by `product_gain`.
+NormalwashArxRom product_model(const Eigen::MatrixXd& P, const std::vector<int>& prod, double product_gain = 1.0,
+                               unsigned seed = 7) {
+  const core::SurfaceKinematics k = chord_kinematics();
+  SampleInfo fi = chord_info();
+  fi.input_derivatives = 0;
+  fi.mode_labels.clear();
+  const Eigen::Index r = P.cols(), ni = r * static_cast<Eigen::Index>(1 + prod.size());
+  std::vector<Eigen::MatrixXd> A{Eigen::Vector2d(1.5, 1.2).asDiagonal(), Eigen::Vector2d(-0.6, -0.4).asDiagonal()};
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> ud(-1, 1);
+  std::vector<Eigen::MatrixXd> B(3, Eigen::MatrixXd(2, ni));
+  for (auto& b : B)
+    for (Eigen::Index c = 0; c < ni; ++c)
+      for (Eigen::Index i = 0; i < 2; ++i) b(i, c) = ud(gen) * (c >= r ? product_gain : 1.0);
+  return NormalwashArxRom(chord_info(), k, P, ArxRom(fi, A, B, true, ArxStructure::Diagonal), prod);
+}
+
+const std::vector<std::string> kChordLabels{"twist", "chord"};
+
+// Captures log messages for the lifetime of the object.
+struct LogCapture {
+  std::vector<std::pair<core::LogLevel, std::string>> messages;
+  LogCapture() {
+    core::set_log_sink([this](core::LogLevel l, std::string_view t) { messages.emplace_back(l, std::string(t)); });
+  }
+  ~LogCapture() { core::set_log_sink(nullptr); }
+  bool has(core::LogLevel l, const std::string& needle) const {
+    for (const auto& [lv, t] : messages)
+      if (lv == l && t.find(needle) != std::string::npos) return true;
+    return false;
+  }
+};
+
+}  // namespace
+
+// Reference: the exact product model (section comment); the fit must find mode 1 (in-plane
+// speed 17 % of U, far above the 0.1 % threshold) and only it (the twist mode moves along the
+// normal: in-plane speed 0 to rounding), and reproduce an unseen record to 1e-10.
+TEST(NormalwashArx, RecoversAKnownModelWithAProductModeExactly) {
+  NormalwashArxRom ref = product_model(orthonormal(4, 4, 0), {1});
+  ASSERT_EQ(ref.product_modes(), std::vector<int>{1});
+  EXPECT_EQ(ref.feature_arx().n_inputs(), 8);
+  const Data d = data(ref, kChordLabels);
+  LogCapture log;
+  const NormalwashArxFit f = fit_normalwash_arx(d.train, d.validation, ref.kinematics(), exact_orders());
+  ASSERT_TRUE(f.summary.ok()) << f.summary.message;
+  ASSERT_TRUE(f.rom);
+  EXPECT_EQ(f.rom->product_modes(), std::vector<int>{1});
+  EXPECT_EQ(f.rom->basis_size(), 4);
+  EXPECT_EQ(f.rom->feature_arx().n_inputs(), 8);
+  EXPECT_NE(f.rom->name().find("1 product mode(s)"), std::string::npos) << f.rom->name();
+  for (const auto& [lv, t] : log.messages)
+    if (t.find("own plane") != std::string::npos) std::printf("  fit log: %.160s...\n", t.c_str());
+  EXPECT_TRUE(log.has(core::LogLevel::Info, "chord")) << "the info message names the in-plane mode by its label";
+  EXPECT_FALSE(log.has(core::LogLevel::Warn, "own plane"));
+  // Coefficients: A equal, B_j [Pᵀ 0; 0 Pᵀ] = B_j^ref (ξ and q'_1 ξ blocks alike).
+  const Eigen::MatrixXd& P = f.rom->basis();
+  Eigen::MatrixXd PP = Eigen::MatrixXd::Zero(8, 8);
+  PP.topLeftCorner(4, 4) = P.transpose();
+  PP.bottomRightCorner(4, 4) = P.transpose();
+  double eA = 0, eB = 0;
+  for (int i = 0; i < 2; ++i) eA += rel(f.rom->feature_arx().A()[i], ref.feature_arx().A()[i]);
+  for (int j = 0; j < 3; ++j) eB += rel(f.rom->feature_arx().B()[j] * PP, ref.feature_arx().B()[j]);
+  const Eigen::MatrixXd u = input_of(d.unseen_motion);
+  const double e_unseen = nrmse(f.rom->simulate(u), d.unseen.sequences[0].y);
+  // Without the products (in_plane_products = false): a warning naming the mode, no product
+  // features, and a fit that misses the product term.
+  LogCapture log2;
+  NormalwashArxOptions o = exact_orders();
+  o.in_plane_products = false;
+  const NormalwashArxFit g = fit_normalwash_arx(d.train, d.validation, ref.kinematics(), o);
+  ASSERT_TRUE(g.rom);
+  EXPECT_TRUE(g.rom->product_modes().empty());
+  EXPECT_EQ(g.rom->feature_arx().n_inputs(), 4);
+  EXPECT_TRUE(log2.has(core::LogLevel::Warn, "chord")) << "the warning names the in-plane mode";
+  const double e_without = nrmse(g.rom->simulate(u), d.unseen.sequences[0].y);
+  // The product term's share of the output (the reference with its product columns zeroed).
+  const double share = nrmse(product_model(orthonormal(4, 4, 0), {1}, 0.0).simulate(u), d.unseen.sequences[0].y);
+  std::printf("normalwash ARX with a product mode: coefficient errors A %.2e B %.2e; validation NRMSE %.2e; unseen NRMSE %.2e; "
+              "without products %.2e (product term share of the output %.3f)\n",
+              eA, eB, max_nrmse(f.validation), e_unseen, e_without, share);
+  EXPECT_LT(eA, 1e-9);
+  EXPECT_LT(eB, 1e-9);
+  EXPECT_LT(max_nrmse(f.validation), 1e-10);
+  EXPECT_LT(e_unseen, 1e-10);
+  EXPECT_GT(e_without, 1e-3);
+  EXPECT_GT(e_without, 1e6 * e_unseen);
+}
+
+// Reference: central differences of features() (h = 1e-6: O(h²) truncation ~1e-12, rounding
+// ~1e-16/h ~ 1e-10; limit 1e-7 relative), at a state with q' ≠ 0 on both product modes, with a
+// non-trivial basis (random orthonormal 4 x 3) and product modes in non-sorted order {1, 0};
+// the feature values against their definition [ξ; q'_1 ξ; q'_0 ξ], ξ = Pᵀ (w(u) − w(0)).
+TEST(NormalwashArx, FeatureJacobianWithProductsMatchesCentralDifferences) {
+  const Eigen::MatrixXd P = orthonormal(4, 3, 11);
+  const NormalwashArxRom rom = product_model(P, {1, 0});
+  const core::SurfaceKinematics& kin = rom.kinematics();
+  const Eigen::VectorXd u = (Eigen::VectorXd(4) << 0.2, -0.3, 0.15, 0.1).finished();
+  Eigen::MatrixXd J;
+  const Eigen::VectorXd f = rom.features(u, &J);
+  ASSERT_EQ(f.size(), 9);
+  ASSERT_EQ(J.rows(), 9);
+  ASSERT_EQ(J.cols(), 4);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
+  const Eigen::VectorXd xi = P.transpose() * (kin.normalwash(u.head(2), u.tail(2)) - kin.normalwash(z, z));
+  Eigen::VectorXd fdef(9);
+  fdef << xi, u(3) * xi, u(2) * xi;
+  EXPECT_LT((f - fdef).norm(), 1e-15 * (1 + f.norm()));
+  EXPECT_EQ(rom.features(u), f);  // the same with and without the Jacobian
+  const double h = 1e-6;
+  Eigen::MatrixXd Jfd(9, 4);
+  for (int c = 0; c < 4; ++c) {
+    Eigen::VectorXd a = u, b = u;
+    a(c) += h;
+    b(c) -= h;
+    Jfd.col(c) = (rom.features(a) - rom.features(b)) / (2 * h);
+  }
+  const double err = (J - Jfd).cwiseAbs().maxCoeff() / J.cwiseAbs().maxCoeff();
+  // The product rows carry the term ξ in their own mode's rate column (∂(q'_l ξ)/∂q'_l = ξ + q'_l ∂ξ/∂q'_l).
+  const double xi_term = xi.norm() / J.cwiseAbs().maxCoeff();
+  std::printf("normalwash ARX feature Jacobian with products vs central differences: %.2e relative (|xi|/|J|max %.3f)\n", err,
+              xi_term);
+  EXPECT_LT(err, 1e-7);
+  EXPECT_GT(xi_term, 1e-3);
+  // At rest the product rows vanish with their Jacobian (second order).
+  Eigen::MatrixXd J0;
+  const Eigen::VectorXd f0 = rom.features(Eigen::VectorXd::Zero(4), &J0);
+  EXPECT_EQ(f0.norm(), 0.0);
+  EXPECT_EQ(J0.bottomRows(6).norm(), 0.0);
+}
+
+// Reference: central differences of advance() as in DirectTermMatchesCentralDifferencesOfAdvance
+// (h = 1e-5, limit 1e-7 relative), for the product model at a state where q'_1 ≠ 0, where the
+// product columns change the direct term by far more than that limit.
+TEST(NormalwashArx, DirectTermWithProductsMatchesCentralDifferencesOfAdvance) {
+  NormalwashArxRom rom = product_model(orthonormal(4, 4, 5), {1});
+  const core::FlightCondition fc{kU, 1.225, 0};
+  rom.reset(fc, *rom.required_time_step(fc));
+  const Motion m = sines(8, 0.5, 21);
+  auto motion = [&](int k) {
+    return core::ModalMotion{m.q.row(k).transpose(), m.qp.row(k).transpose() * (kU / kB), m.qpp.row(k).transpose() * 0.0};
+  };
+  for (int k = 0; k < 5; ++k) {
+    rom.advance(motion(k));
+    rom.accept();
+  }
+  const core::ModalMotion base = motion(5);
+  ASSERT_GT(std::abs(m.qp(5, 1)), 1e-2);
+  const double h = 1e-5;
+  Eigen::MatrixXd Dfd(2, 4);
+  for (int c = 0; c < 4; ++c) {
+    core::ModalMotion a = base, b = base;
+    if (c < 2) {
+      a.q(c) += h;
+      b.q(c) -= h;
+    } else {
+      a.qdot(c - 2) += h * kU / kB;
+      b.qdot(c - 2) -= h * kU / kB;
+    }
+    const Eigen::VectorXd ya = rom.advance(a), yb = rom.advance(b);
+    Dfd.col(c) = (ya - yb) / (2 * h);
+  }
+  const Eigen::VectorXd y = rom.advance(base);
+  const Eigen::MatrixXd D = rom.direct_term();
+  const double err = (D - Dfd).cwiseAbs().maxCoeff() / D.cwiseAbs().maxCoeff();
+  // The same without the product columns of B_0: B_0[:, ξ] Pᵀ ∂w/∂u.
+  const Eigen::VectorXd ub = (Eigen::VectorXd(4) << base.q, base.qdot * (kB / kU)).finished();
+  const Eigen::MatrixXd Dxi = rom.feature_arx().direct_term().leftCols(4) * rom.basis().transpose() *
+                              rom.kinematics().normalwash_jacobian(ub.head(2), ub.tail(2));
+  std::printf("normalwash ARX direct term with products vs central differences of advance(): %.2e relative; product "
+              "columns' share %.3f\n",
+              err, (D - Dxi).norm() / D.norm());
+  EXPECT_LT(err, 1e-7);
+  EXPECT_GT((D - Dxi).norm(), 0.01 * D.norm());
+  // accept() then one more step equals a free run (the product features committed alike).
+  rom.accept();
+  const Eigen::VectorXd y6 = rom.advance(motion(6));
+  NormalwashArxRom fresh = product_model(orthonormal(4, 4, 5), {1});
+  const Eigen::MatrixXd yrun = fresh.simulate(input_of(Motion{m.q.topRows(7), m.qp.topRows(7), m.qpp.topRows(7)}));
+  EXPECT_LT((y - yrun.row(5).transpose()).norm(), 1e-13 * yrun.norm());
+  EXPECT_LT((y6 - yrun.row(6).transpose()).norm(), 1e-13 * yrun.norm());
+}
+
+// Reference: the products q'_l ξ are second order at rest, so linear_part() is the ARX of the ξ
+// columns alone (identical to the same model built without products), and its response differs
+// from the full model's by O(amplitude²): halving the amplitude quarters the gap (4 within 5 %).
+TEST(NormalwashArx, LinearPartWithProductsIsTheFirstOrderModel) {
+  const Eigen::MatrixXd P = orthonormal(4, 4, 3);
+  NormalwashArxRom ref = product_model(P, {1}, 3.0);  // a large product term: the gap is mostly from it
+  const ArxRom lin = ref.linear_part();
+  EXPECT_EQ(lin.n_inputs(), 4);
+  EXPECT_EQ(lin.sample_info().input_derivatives, 1);
+  // The same as the model without products whose B are the ξ columns.
+  SampleInfo fi = chord_info();
+  fi.input_derivatives = 0;
+  fi.mode_labels.clear();
+  std::vector<Eigen::MatrixXd> Bxi;
+  for (const auto& b : ref.feature_arx().B()) Bxi.push_back(b.leftCols(4));
+  const NormalwashArxRom noprod(chord_info(), ref.kinematics(), P,
+                                ArxRom(fi, ref.feature_arx().A(), Bxi, true, ArxStructure::Diagonal));
+  const ArxRom lin0 = noprod.linear_part();
+  for (std::size_t j = 0; j < lin.B().size(); ++j) EXPECT_EQ((lin.B()[j] - lin0.B()[j]).norm(), 0.0);
+  const Motion m = sines(300, 1.0, 9);
+  auto gap = [&](double eps) {
+    const Eigen::MatrixXd u = eps * input_of(m);
+    const Eigen::MatrixXd yf = ref.simulate(u);
+    const Eigen::MatrixXd yl = ArxRom(lin).simulate(u);
+    const Eigen::MatrixXd yn = NormalwashArxRom(noprod).simulate(u);
+    return std::tuple{(yf - yl).norm(), (yf - yn).norm(), yf.norm()};
+  };
+  const auto [e1, p1, y1] = gap(1e-2);
+  const auto [e2, p2, y2] = gap(5e-3);
+  std::printf("normalwash ARX linear part with products: |y − y_lin|/|y| = %.2e (amp 1e-2), %.2e (5e-3), ratio of the gaps %.4f; "
+              "product term alone %.2e, %.2e (ratio %.4f)\n",
+              e1 / y1, e2 / y2, e1 / e2, p1 / y1, p2 / y2, p1 / p2);
+  EXPECT_NEAR(e1 / e2, 4.0, 0.2);
+  EXPECT_GT(e1 / y1, 1e-5);  // far above rounding, so the ratio means something
+  EXPECT_NEAR(p1 / p2, 4.0, 0.2);  // the product term alone is second order too
+  EXPECT_GT(p1, 0.3 * e1);         // and a sizeable part of the gap (so the test exercises it)
+}
+
+// Reference: as Hdf5RoundTripAndDamagedFiles — every double stored as written, so the
+// read-back ROM's outputs equal the original's (limit 1e-15 relative) and its product modes
+// are the same list in the same order (the feature layout depends on it); damaged
+// product_modes are refused with an InputError naming /normalwash_arx/product_modes.
+TEST(NormalwashArx, Hdf5RoundTripWithProductModesAndDamagedFiles) {
+  const Eigen::MatrixXd u = input_of(sines(300, 0.4, 41));
+  for (const std::vector<int>& prod : {std::vector<int>{1}, std::vector<int>{1, 0}}) {
+    const NormalwashArxRom rom = product_model(orthonormal(4, 4, 13), prod);
+    const Eigen::MatrixXd y = NormalwashArxRom(rom).simulate(u);
+    const std::string path = tmp("products_roundtrip.h5");
+    write_aero_rom(path, rom, "unit test");
+    {
+      auto back = read_aero_rom(path);
+      auto* nw = dynamic_cast<NormalwashArxRom*>(back.get());
+      ASSERT_NE(nw, nullptr);
+      EXPECT_EQ(nw->product_modes(), prod);
+      EXPECT_EQ(nw->name(), rom.name());
+      EXPECT_EQ(nw->feature_arx().n_inputs(), rom.feature_arx().n_inputs());
+      const Eigen::MatrixXd yb = nw->simulate(u);
+      std::printf("normalwash ARX HDF5 round trip with %zu product mode(s): output difference %.2e relative\n", prod.size(),
+                  (yb - y).norm() / y.norm());
+      EXPECT_LE((yb - y).norm(), 1e-15 * y.norm());
+    }
+    {  // the stored layout: attribute n_product_modes and the 0-based indices
+      auto f = core::h5::File::open_read(path);
+      EXPECT_EQ(f.attr_int("/normalwash_arx", "n_product_modes"), static_cast<long long>(prod.size()));
+      const Eigen::VectorXd pm = f.read_vector("/normalwash_arx/product_modes");
+      ASSERT_EQ(pm.size(), static_cast<Eigen::Index>(prod.size()));
+      for (std::size_t i = 0; i < prod.size(); ++i) EXPECT_EQ(pm(static_cast<Eigen::Index>(i)), prod[i]);
+    }
+    std::filesystem::remove(path);
+  }
+
+  // Damaged product modes, one at a time, via the faithful hand writer.
+  const NormalwashArxRom rom = product_model(orthonormal(4, 4, 13), {1});
+  const Eigen::MatrixXd y = NormalwashArxRom(rom).simulate(u);
+  const Eigen::MatrixXd& P = rom.basis();
+  const Eigen::MatrixXd& d2 = rom.kinematics().diagonal2;
+  const std::string p = tmp("products_by_hand.h5");
+  write_by_hand(p, rom, P, 4, d2, 1LL, Eigen::VectorXd::Constant(1, 1.0));
+  EXPECT_LE((read_and_run(p, u) - y).norm(), 1e-15 * y.norm());
+  auto damaged = [&](std::optional<long long> n, const std::optional<Eigen::VectorXd>& pm) {
+    write_by_hand(p, rom, P, 4, d2, n, pm);
+    const std::string msg = error_of([&] { read_aero_rom(p); });
+    std::filesystem::remove(p);
+    return msg;
+  };
+  const std::string name = "/normalwash_arx/product_modes";
+  struct Case {
+    const char* what;
+    std::optional<long long> n;
+    std::optional<Eigen::VectorXd> pm;
+    const char* needle;
+  };
+  const std::vector<Case> cases{
+      {"index out of range", 1LL, Eigen::VectorXd::Constant(1, 2.0), "mode indices 0..1, found 2"},
+      {"negative index", 1LL, Eigen::VectorXd::Constant(1, -1.0), "mode indices 0..1, found -1"},
+      {"non-integer", 1LL, Eigen::VectorXd::Constant(1, 0.5), "mode indices 0..1, found 0.5"},
+      {"NaN", 1LL, Eigen::VectorXd::Constant(1, std::nan("")), "mode indices 0..1, found nan"},
+      {"fewer entries than n_product_modes", 2LL, Eigen::VectorXd::Constant(1, 1.0), "has 1 entries, n_product_modes is 2"},
+      {"more entries than n_product_modes", 1LL, (Eigen::VectorXd(2) << 1.0, 0.0).finished(), "has 2 entries, n_product_modes is 1"},
+      {"n_product_modes without the array", 1LL, std::nullopt, ""},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = damaged(c.n, c.pm);
+    std::printf("  damaged product modes (%s): %s\n", c.what, msg.c_str());
+    EXPECT_NE(msg.find(name), std::string::npos) << c.what << ": " << msg;
+    EXPECT_NE(msg.find(c.needle), std::string::npos) << c.what << ": " << msg;
+  }
+  // The array present but n_product_modes absent or 0: the reader ignores the array, and the
+  // feature ARX's B (8 columns, r = 4 expected) is refused instead. Still an InputError naming
+  // the file, but not product_modes (a diagnostics gap of aero_rom_io.cpp, reported; tightening
+  // this to `name` is the intended contract once the reader cross-checks the array).
+  for (const std::optional<long long> n : {std::optional<long long>{}, std::optional<long long>{0LL}}) {
+    const std::string msg = damaged(n, Eigen::VectorXd::Constant(1, 1.0));
+    std::printf("  damaged product modes (the array with n_product_modes %s): %s\n", n ? "0" : "absent", msg.c_str());
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("/normalwash_arx/"), std::string::npos) << msg;
+  }
+  // A negative count is an out-of-range size attribute.
+  EXPECT_NE(damaged(-1LL, Eigen::VectorXd::Constant(1, 1.0)).find("attribute n_product_modes of /normalwash_arx is -1"),
+            std::string::npos);
+  // A duplicated mode (in a file of a two-product-mode ROM, so that the B shape is right): the
+  // constructor's InputError, with the file named.
+  const NormalwashArxRom rom2 = product_model(P, {1, 0});
+  write_by_hand(p, rom2, P, 4, d2, 2LL, (Eigen::VectorXd(2) << 1.0, 1.0).finished());
+  const std::string dup = error_of([&] { read_aero_rom(p); });
+  std::filesystem::remove(p);
+  EXPECT_NE(dup.find("product mode 1 given twice"), std::string::npos) << dup;
+  EXPECT_NE(dup.find(p), std::string::npos) << dup;
+}
+
+// Reference: the documented contract (InputError naming the cause) for product-mode misuse.
+TEST(NormalwashArx, ProductModeMisuseIsAnInputError) {
+  const NormalwashArxRom ref = product_model(orthonormal(4, 4, 0), {1});
+  const core::SurfaceKinematics& k = ref.kinematics();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(4, 4);
+  const ArxRom& fa = ref.feature_arx();  // 8 inputs: r (1 + 1)
+  EXPECT_NO_THROW(NormalwashArxRom(chord_info(), k, I, fa, {1}));
+  EXPECT_NO_THROW(NormalwashArxRom(chord_info(), k, I, fa, {0}));
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, fa, {2}), "product mode 2 is not one of the 2 modes");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, fa, {-1}), "product mode -1 is not one of the 2 modes");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, product_model(I, {0, 1}).feature_arx(), {1, 1}),
+                     "product mode 1 given twice");
+  // The feature ARX's input count must be r (1 + products).
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, fa, {}), "inputs of the feature ARX");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, fa, {0, 1}), "inputs of the feature ARX");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I.leftCols(3), fa, {1}), "inputs of the feature ARX");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(chord_info(), k, I, product_model(I, {}).feature_arx(), {1}), "inputs of the feature ARX");
+  // features() of an input of the wrong size, with products too.
   EXPECT_ERROR_NAMES(ref.features(Eigen::VectorXd::Zero(3)), "input [q; q']");
 }
