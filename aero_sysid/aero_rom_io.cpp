@@ -257,6 +257,9 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       need(P, np, r, "/normalwash_arx/basis");
       const int npm = f.has_attr(g, "n_product_modes") ? size_attr(f, g, "n_product_modes", where) : 0;
       std::vector<int> prod;
+      if (npm == 0 && f.has(g + "/product_modes"))
+        throw InputError(where + ": /normalwash_arx/product_modes is present but n_product_modes is 0 or missing; the file is "
+                                 "damaged (write it again with `aerorom train`)");
       if (npm > 0) {
         const Eigen::VectorXd pm = f.read_vector(g + "/product_modes");
         if (pm.size() != npm)

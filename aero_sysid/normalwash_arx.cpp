@@ -21,6 +21,11 @@ SampleInfo checked_info(SampleInfo info, const core::SurfaceKinematics& kin) {
                                  "train with --derivatives 1",
                                  info.input_derivatives));
   kin.validate();
+  if (!(std::abs(info.semichord - kin.semichord) <= 1e-9 * kin.semichord))
+    throw InputError(fmt::format("normalwash ARX: the reduced time's semichord b = {} m differs from the surface kinematics' "
+                                 "b = {} m (q' = (b/U) q̇ enters the input map); use records and kinematics of the same "
+                                 "flow model",
+                                 info.semichord, kin.semichord));
   return info;
 }
 
@@ -148,6 +153,10 @@ void check_modal_data(const DataSet& d, const core::SurfaceKinematics& kin, cons
   if (d.input_derivatives != 1)
     throw InputError(fmt::format("normalwash ARX: {} data need inputs [q; q'] (input_derivatives 1), got {}", what,
                                  d.input_derivatives));
+  if (!(std::abs(d.semichord - kin.semichord) <= 1e-9 * kin.semichord))
+    throw InputError(fmt::format("normalwash ARX: the {} records' semichord b = {} m differs from the surface kinematics' "
+                                 "b = {} m; use records of the flow model the kinematics come from",
+                                 what, d.semichord, kin.semichord));
   if (d.n_modes() != kin.n_modes())
     throw InputError(fmt::format("normalwash ARX: {} data have {} modes but the surface kinematics {}; use the flow model's "
                                  "own modes",
@@ -217,6 +226,11 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   check_modal_data(train, kin, "training");
   check_modal_data(validation, kin, "validation");
   const Eigen::VectorXd w0 = rest_normalwash(kin);
+  if (w0.cwiseAbs().maxCoeff() > 1e-6)
+    core::log_warn("normalwash ARX: the surface sees normalwash at rest (up to {:.3g} of U: incidence or camber); the model "
+                   "has no steady term and describes the response about that state, so records that start impulsively "
+                   "(with the steady load building up) are not reproduced; give records relative to the steady solution",
+                   w0.cwiseAbs().maxCoeff());
   // Modes moving the surface in its plane at more than 0.1 % of U: product features, or a warning.
   std::vector<int> prod;
   std::string names;
@@ -263,13 +277,26 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   fit.discarded_energy = (total - lam.head(r).sum()) / total;
   const Eigen::MatrixXd P = es.eigenvectors().rowwise().reverse().leftCols(r);
   const DataSet ft = feature_data(train, kin, w0, P, prod), fv = feature_data(validation, kin, w0, P, prod);
-  ArxOrderResult best = select_arx_order(ft, fv, o.search);
-  fit.candidates = std::move(best.candidates);
-  fit.summary = best.best.summary;
-  fit.train_one_step = best.best.train_one_step;
-  fit.validation = best.best.validation;
-  if (!best.best.rom) return fit;
-  fit.rom = std::make_shared<NormalwashArxRom>(SampleInfo::from(train), kin, P, *best.best.rom, prod);
+  // One candidate: fit it directly (an unstable or rank-deficient fit is then reported as such,
+  // not as "no candidate"); several: the order search.
+  const ArxOrderSearch& sr = o.search;
+  ArxFit af;
+  if (sr.na_min == sr.na_max && sr.nb_min == sr.nb_max && sr.ridges.size() <= 1) {
+    ArxOptions ao = sr.base;
+    ao.na = sr.na_min;
+    ao.nb = sr.nb_min;
+    if (!sr.ridges.empty()) ao.ridge = sr.ridges[0];
+    af = fit_arx(ft, ao, fv.sequences.empty() ? nullptr : &fv);
+  } else {
+    ArxOrderResult best = select_arx_order(ft, fv, sr);
+    fit.candidates = std::move(best.candidates);
+    af = std::move(best.best);
+  }
+  fit.summary = af.summary;
+  fit.train_one_step = af.train_one_step;
+  fit.validation = af.validation;
+  if (!af.rom) return fit;
+  fit.rom = std::make_shared<NormalwashArxRom>(SampleInfo::from(train), kin, P, *af.rom, prod);
   fit.summary.message = fmt::format("{}: POD basis of {} of {} panels' normalwash (discarded energy {:.2e}); {}", fit.rom->name(), r,
                                     kin.n_panels(), fit.discarded_energy, fit.summary.message);
   return fit;

@@ -15,11 +15,14 @@
 // In-plane surface motion (a chord-bending mode l) adds a load term (v_surface · τ) ΔΓ, bilinear
 // in q'_l and the circulation, that is outside w. With `product_modes` the features also carry
 // the products q'_l ξ for those modes — exact if the circulation followed ξ without lag, an
-// approximation otherwise (measured on the HALE chord mode: 4–8 % NRMSE → 0.5–1.4 %, see
-// docs/aero_sysid.md). The products vanish to second order at rest.
+// approximation otherwise (measured on the HALE 5-mode UVLM with its chord mode moving, sine at
+// q = 0.5: 8.7 % NRMSE → 2.5 %, docs/aero_sysid.md). The products vanish to second order at rest.
 // Linearisation about rest: the ARX with B_j Pᵀ ∂w/∂u(0) on the ξ columns (`linear_part()`), so
 // the linear flutter point follows from the same model. Feed-through is exact for the coupling's
 // Newton iteration (direct_term = B_0 ∂features/∂u at the current input).
+// The surface's semichord must be the reduced time's (checked). Features and their Jacobian are
+// cached per input (mutable): like every AeroModel, one object serves one thread; parallel sweep
+// points use clone().
 #include <memory>
 #include <vector>
 
@@ -76,8 +79,9 @@ class NormalwashArxRom : public DiscreteRom {
 };
 
 struct NormalwashArxOptions {
-  // ARX orders and ridge (a single candidate when na_min = na_max, nb_min = nb_max and one ridge),
-  // chosen by free-run NRMSE on the validation records (or AIC); base: feed-through, structure.
+  // ARX orders and ridge: one candidate (na_min = na_max, nb_min = nb_max, at most one ridge) is
+  // fitted directly — an unstable fit comes back with a Failed summary and its ROM; otherwise the
+  // search by free-run NRMSE on the validation records (or AIC); base: feed-through, structure.
   ArxOrderSearch search;
   // POD basis size r; 0: the smallest r whose discarded share of the training normalwash's
   // energy (Σ of the squared singular values left out / total) is <= basis_tolerance.

@@ -198,7 +198,7 @@ TrainResult train_rom(const std::vector<GafRecord>& records, const std::vector<G
       if (val.sequences.empty()) no.search.criterion = OrderCriterion::Aic;
       const NormalwashArxFit fit = fit_normalwash_arx(train, val, *o.surface, no);
       res.summary = fit.summary;
-      if (fit.summary.ok()) res.rom = fit.rom;
+      if (fit.summary.ok() || o.allow_unstable) res.rom = fit.rom;
       res.train = fit.train_one_step;
       j["train_error_kind"] = "one step ahead";
       res.validation = fit.validation;

@@ -189,9 +189,10 @@ BENCHMARK(CouplingHaleUvlmRomRom)->Unit(benchmark::kMillisecond)->Iterations(20)
 // 0.15, 0.3, 0.45, 0.6 and one at 0.01 (linear range), ARX(11, 12), ridge 1e-10, POD basis to
 // 1e-8 of the normalwash energy, validated on an unseen random record at RMS 0.4.
 // The chord mode (mode 4, in-plane) is neither excited in training nor forced in the transient:
-// it has no linear GAF, and exciting it at these amplitudes (RMS 0.6) drops the normalwash ARX's
-// validation to ~9 % NRMSE (0.1 % without): its in-plane surface velocity changes the UVLM's
-// loads in a way the normalwash input map does not carry. Left at rest, it stays at rest in both runs.
+// it has no linear GAF, and its in-plane surface velocity adds a load term outside the normalwash
+// (approximated by the product features, 2.5 % instead of 8.7 % NRMSE on a q = 0.5 sine,
+// docs/aero_sysid.md), which would blur the "same answer" check. Left at rest, it stays at rest
+// in both runs.
 struct HaleUvlmNw {
   static constexpr int kChordMode = 3;
   rom::StructuralRom s;

@@ -37,6 +37,23 @@ std::pair<int, int> two_ints(const std::string& s, const std::string& what) {
   return {v[0], v[1]};
 }
 
+// normalwash_arx: the records must come from the modes the kinematics are built on (same labels,
+// as `aerorom record` writes them from the flow model); a mode count that merely agrees is not
+// enough.
+void require_same_modes(const std::vector<sysid::GafRecord>& recs, const std::vector<std::string>& paths,
+                        const std::vector<std::string>& labels, const std::string& flow) {
+  auto join = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : ",") + x;
+    return t;
+  };
+  for (std::size_t i = 0; i < recs.size(); ++i)
+    if (!recs[i].mode_labels.empty() && recs[i].mode_labels != labels)
+      throw core::InputError("train --model normalwash_arx: record `" + paths[i] + "` has modes [" + join(recs[i].mode_labels) +
+                             "] but the flow model `" + flow + "` gives [" + join(labels) +
+                             "]; pass the --modes file the records were made with");
+}
+
 const Registrar reg(
     "train", "identify an aero ROM (ARX, NARX, polynomial NARX, normalwash ARX, Volterra, Roger RFA) from GAF records",
     [](CLI::App& sub) {
@@ -90,9 +107,10 @@ const Registrar reg(
       sub.add_option("--modes", a->modes_file, "normalwash_arx: the modes the records used, if not the flow file's structure "
                      "(HDF5 aerorom.modes, as `aerorom record --modes`)")
           ->check(CLI::ExistingFile);
-      sub.add_option("--pod-size", a->pod_size, "normalwash_arx: POD basis size of the panel normalwash (default 0: by --pod-tolerance)");
-      sub.add_option("--pod-tolerance", a->pod_tolerance,
-                     "normalwash_arx: largest discarded share of the training normalwash energy (default 1e-8)");
+      CLI::Option* pod_size = sub.add_option("--pod-size", a->pod_size,
+                                             "normalwash_arx: POD basis size of the panel normalwash (default 0: by --pod-tolerance)");
+      CLI::Option* pod_tol = sub.add_option("--pod-tolerance", a->pod_tolerance,
+                                            "normalwash_arx: largest discarded share of the training normalwash energy (default 1e-8)");
       sub.add_flag("--no-in-plane-products", a->no_in_plane_products,
                    "normalwash_arx: no product features q'_l xi for modes moving the surface in its plane (then only a warning)");
       sub.add_option("--volterra-order", a->volterra_order, "Volterra order 1 | 2 (default 2)");
@@ -105,7 +123,7 @@ const Registrar reg(
       sub.add_flag("--optimise-lags", a->optimise_lags, "RFA: optimise the lags with NLopt (BOBYQA)");
       sub.add_flag("--no-apparent-mass", a->no_d2, "RFA: no q'' term (A2 = 0)");
       sub.add_flag("--json", a->json, "print the training report as JSON on stdout");
-      return [a]() {
+      return [a, pod_size, pod_tol]() {
         sysid::TrainOptions o;
         o.type = sysid::rom_type_from_string(a->model);
         o.data.time_base = sysid::time_base_from_string(a->time_base);
@@ -169,6 +187,7 @@ const Registrar reg(
         if (ridges.size() == 1) o.poly_narx.ridge = ridges[0];  // several: searched for the linear part only (0 for the monomials)
         if (!a->nonlinear_inputs.empty()) o.poly_narx.nonlinear_inputs = parse_ints(a->nonlinear_inputs, "--nonlinear-inputs");
         if (!a->max_input_degree.empty()) o.poly_narx.max_input_degree = parse_ints(a->max_input_degree, "--max-input-degree");
+        std::vector<std::string> surface_labels;  // the flow model's mode labels (normalwash_arx)
         if (o.type == sysid::RomType::NormalwashArx) {
           if (a->flow.empty())
             throw core::InputError("train --model normalwash_arx needs --flow FLOW.yaml, the flow model the records came from");
@@ -176,14 +195,16 @@ const Registrar reg(
           if (!a->modes_file.empty()) given = structure::read_modes(a->modes_file);
           const cfd::FlowModel fm = cfd::load_flow(a->flow, given ? &*given : nullptr);
           o.surface = fm.solver->surface_kinematics();
+          surface_labels = fm.solver->mode_labels();
           if (!o.surface)
             throw core::InputError("train --model normalwash_arx: the flow model `" + a->flow + "` (" + fm.solver->name() +
                                    ") has no fixed lifting surface; use a UVLM with surface: fixed, or another --model");
           o.normalwash_arx.basis_size = a->pod_size;
           o.normalwash_arx.basis_tolerance = a->pod_tolerance;
           o.normalwash_arx.in_plane_products = !a->no_in_plane_products;
-        } else if (!a->flow.empty() || !a->modes_file.empty() || a->no_in_plane_products) {
-          throw core::InputError("train: --flow, --modes and --no-in-plane-products apply to --model normalwash_arx only");
+        } else if (!a->flow.empty() || !a->modes_file.empty() || a->no_in_plane_products || pod_size->count() || pod_tol->count()) {
+          throw core::InputError("train: --flow, --modes, --pod-size, --pod-tolerance and --no-in-plane-products apply to "
+                                 "--model normalwash_arx only");
         }
         o.volterra.order = a->volterra_order;
         o.volterra.pole = a->pole;
@@ -197,6 +218,10 @@ const Registrar reg(
         std::vector<sysid::GafRecord> recs, vals;
         for (const auto& p : a->records) recs.push_back(sysid::read_record(p));
         for (const auto& p : a->validation) vals.push_back(sysid::read_record(p));
+        if (o.type == sysid::RomType::NormalwashArx) {
+          require_same_modes(recs, a->records, surface_labels, a->flow);
+          require_same_modes(vals, a->validation, surface_labels, a->flow);
+        }
         const sysid::TrainResult r = sysid::train_rom(recs, vals, o);
         core::log_info("train: {}", r.summary.brief());
         nlohmann::json j = r.report;

@@ -518,6 +518,12 @@ TEST(NormalwashArx, MisuseIsAnInputError) {
   core::SurfaceKinematics kb = k;
   kb.semichord = 0;
   EXPECT_ERROR_NAMES(fit_normalwash_arx(train, val, kb, o), "semichord");
+  // Records (and the ROM's reduced time) on another semichord than the kinematics: q' = (b/U) q̇
+  // would be divided by the wrong b inside the input map (a review found a round trip changing
+  // the outputs by 8.6 % this way).
+  core::SurfaceKinematics k2 = k;
+  k2.semichord = 2 * kB;
+  EXPECT_ERROR_NAMES(fit_normalwash_arx(train, val, k2, o), "training records' semichord b = 0.5 m differs from the surface kinematics' b = 1 m");
   Motion still = sines(200, 0.3, 33);
   still.q.setZero();
   still.qp.setZero();
@@ -535,6 +541,7 @@ TEST(NormalwashArx, MisuseIsAnInputError) {
   EXPECT_ERROR_NAMES(NormalwashArxRom(sample_info(), k, 2 * I, fa), "not orthonormal");
   EXPECT_ERROR_NAMES(NormalwashArxRom(sample_info(), k, I.topRows(3), fa), "basis rows (one per panel)");
   EXPECT_ERROR_NAMES(NormalwashArxRom(sample_info(), k, I.leftCols(3), fa), "inputs of the feature ARX");
+  EXPECT_ERROR_NAMES(NormalwashArxRom(sample_info(), k2, I, fa), "differs from the surface kinematics' b = 1 m");
   SampleInfo pi = sample_info();
   pi.time_base = TimeBase::Physical;
   EXPECT_ERROR_NAMES(NormalwashArxRom(pi, k, I, fa), "reduced time base");
@@ -879,15 +886,13 @@ TEST(NormalwashArx, Hdf5RoundTripWithProductModesAndDamagedFiles) {
     EXPECT_NE(msg.find(name), std::string::npos) << c.what << ": " << msg;
     EXPECT_NE(msg.find(c.needle), std::string::npos) << c.what << ": " << msg;
   }
-  // The array present but n_product_modes absent or 0: the reader ignores the array, and the
-  // feature ARX's B (8 columns, r = 4 expected) is refused instead. Still an InputError naming
-  // the file, but not product_modes (a diagnostics gap of aero_rom_io.cpp, reported; tightening
-  // this to `name` is the intended contract once the reader cross-checks the array).
+  // The array present but n_product_modes absent or 0: refused, naming the array.
   for (const std::optional<long long> n : {std::optional<long long>{}, std::optional<long long>{0LL}}) {
     const std::string msg = damaged(n, Eigen::VectorXd::Constant(1, 1.0));
     std::printf("  damaged product modes (the array with n_product_modes %s): %s\n", n ? "0" : "absent", msg.c_str());
     EXPECT_NE(msg.find(p), std::string::npos) << msg;
-    EXPECT_NE(msg.find("/normalwash_arx/"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    EXPECT_NE(msg.find("n_product_modes is 0 or missing"), std::string::npos) << msg;
   }
   // A negative count is an out-of-range size attribute.
   EXPECT_NE(damaged(-1LL, Eigen::VectorXd::Constant(1, 1.0)).find("attribute n_product_modes of /normalwash_arx is -1"),

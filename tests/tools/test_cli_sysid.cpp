@@ -203,8 +203,8 @@ TEST(CliSysid, NormalwashArxFollowsTheUvlmAtLargeAmplitude) {
   };
   const double e_nw = worst(nw, sine), e_arx = worst(lin, sine);
   std::printf("UVLM sine q = 0.5 (not trained on), worst-output NRMSE: normalwash ARX %.2e, ARX %.2e\n", e_nw, e_arx);
-  EXPECT_LT(e_nw, 0.005);       // measured 2e-4
-  EXPECT_GT(e_arx, 10 * e_nw);  // measured 0.08
+  EXPECT_LT(e_nw, 0.005);       // measured 1.5e-4
+  EXPECT_GT(e_arx, 10 * e_nw);  // measured 0.062
   // The chord mode moving in the records: the fit adds the product features q'_4 ξ for it (an
   // approximation of the in-plane surface-velocity load term), or, with --no-in-plane-products,
   // only warns. Both against a sine that moves it too (q = 0.5 on every mode).
@@ -229,12 +229,15 @@ TEST(CliSysid, NormalwashArxFollowsTheUvlmAtLargeAmplitude) {
   EXPECT_NE(tn.err.find("mode4"), std::string::npos) << tn.err;
   const double e_prod = worst(tmp("nw_prod.h5"), chord_sine), e_noprod = worst(tmp("nw_noprod.h5"), chord_sine);
   std::printf("chord mode moving, sine q = 0.5: normalwash ARX with products %.2e, without %.2e\n", e_prod, e_noprod);
-  EXPECT_LT(e_prod, 0.5 * e_noprod);  // measured 0.014 vs 0.08
+  EXPECT_LT(e_prod, 0.5 * e_noprod);  // measured 0.025 vs 0.087
   EXPECT_LT(e_prod, 0.04);  // measured 0.025
   // User mistakes (exit 2): no --flow; a flow model without a fixed lifting surface; --flow for
   // another model; q'' inputs.
   const std::string base = "train " + train + "--orders 2,2 -o " + tmp("x.h5");
-  EXPECT_EQ(run(base + " --model normalwash_arx").code, 2);
+  const CliRun tf = run(base + " --model normalwash_arx");
+  EXPECT_EQ(tf.code, 2);
+  EXPECT_NE(tf.err.find("needs --flow"), std::string::npos) << tf.err;
+  EXPECT_EQ(run(base + " --model arx --pod-size 4").code, 2);
   const CliRun ts = run(base + " --model normalwash_arx --flow " + kFlow);
   EXPECT_EQ(ts.code, 2);
   EXPECT_NE(ts.err.find("fixed lifting surface"), std::string::npos) << ts.err;
