@@ -25,6 +25,8 @@
 #include "core/error.hpp"
 #include "core/h5.hpp"
 #include "core/log.hpp"
+#include "../core/error_of.hpp"
+#include "../core/surface_lattice.hpp"
 
 using namespace aerorom;
 using namespace aerorom::sysid;
@@ -32,7 +34,7 @@ using namespace aerorom::sysid;
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-using ModeShape = std::function<Vec3(double x, double y)>;
+using aerorom::test::ModeShape;
 
 constexpr double kB = 0.5;     // semichord [m] (chord 1 m)
 constexpr double kU = 20;      // speed of the records [m/s]
@@ -40,36 +42,11 @@ constexpr double kDs = 0.2;    // reduced step
 constexpr double kX0 = 0.3;    // twist axis [m]
 constexpr double kIncidence = 0.05;  // reference surface z = −0.05 x (nose up ~2.9°)
 
-// M x N lattice on [0, 2b] x [0, span] (corners and panel order as cfd/uvlm.cpp: p = i N + j,
-// d1 = c − a, d2 = b − d), collocation at 3/4 panel chord, mid-span.
+// M x N lattice on [0, 2b] x [0, span] on the reference surface z = −kIncidence x
+// (tests/core/surface_lattice.hpp: corners and panel order as cfd/uvlm.cpp, collocation at 3/4
+// panel chord, mid-span).
 core::SurfaceKinematics lattice(int M, int N, double span, const std::vector<ModeShape>& modes) {
-  const int n = M * N, nm = static_cast<int>(modes.size());
-  core::SurfaceKinematics k;
-  k.semichord = kB;
-  k.diagonal1.resize(n, 3);
-  k.diagonal2.resize(n, 3);
-  k.diagonal1_modes.resize(3 * n, nm);
-  k.diagonal2_modes.resize(3 * n, nm);
-  k.collocation_modes.resize(3 * n, nm);
-  auto pt = [&](int i, int j) {
-    const double x = 2 * kB * i / M;
-    return Vec3(x, span * j / N, -kIncidence * x);
-  };
-  for (int i = 0; i < M; ++i)
-    for (int j = 0; j < N; ++j) {
-      const int p = i * N + j;
-      const Vec3 a = pt(i, j), b = pt(i, j + 1), c = pt(i + 1, j + 1), d = pt(i + 1, j);
-      k.diagonal1.row(p) = (c - a).transpose();
-      k.diagonal2.row(p) = (b - d).transpose();
-      const double xc = a.x() + 0.75 * (d.x() - a.x()), yc = 0.5 * (a.y() + b.y());
-      for (int m = 0; m < nm; ++m) {
-        const ModeShape& f = modes[static_cast<std::size_t>(m)];
-        k.diagonal1_modes.block(3 * p, m, 3, 1) = f(c.x(), c.y()) - f(a.x(), a.y());
-        k.diagonal2_modes.block(3 * p, m, 3, 1) = f(b.x(), b.y()) - f(d.x(), d.y());
-        k.collocation_modes.block(3 * p, m, 3, 1) = f(xc, yc);
-      }
-    }
-  return k;
+  return aerorom::test::surface_lattice(M, N, 2 * kB, span, kB, modes, [](double x) { return -kIncidence * x; });
 }
 
 // Mode shapes along the reference surface's normal (no in-plane surface motion).
@@ -182,15 +159,7 @@ double nrmse(const Eigen::MatrixXd& model, const Eigen::MatrixXd& record) {
   return std::sqrt((model - record).squaredNorm() / record.squaredNorm());
 }
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using aerorom::test::error_of;
 #define EXPECT_ERROR_NAMES(stmt, needle)                                                            \
   do {                                                                                              \
     const std::string msg_ = error_of([&] { stmt; });                                               \
@@ -200,6 +169,38 @@ std::string error_of(F&& f) {
 
 std::string tmp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("aerorom_nwarx_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+// Row k of `m` as a core::ModalMotion at speed kU (q̇ = (U/b) q', q̈ = 0).
+core::ModalMotion modal_motion(const Motion& m, int k) {
+  return core::ModalMotion{m.q.row(k).transpose(), m.qp.row(k).transpose() * (kU / kB), m.qpp.row(k).transpose() * 0.0};
+}
+
+// The direct-term tests' reference: from `rom` reset at kU, five accepted steps of rows 0..4 of
+// `m`, then central differences of advance() about row 5 (h = 1e-5 in u = [q; q'], 2 outputs x
+// 4 inputs). advance() without accept() leaves the committed state alone, so every difference
+// starts from the state after step 5; the last advance is a perturbed one (not committed).
+Eigen::MatrixXd advance_central_differences(NormalwashArxRom& rom, const Motion& m) {
+  for (int k = 0; k < 5; ++k) {
+    rom.advance(modal_motion(m, k));
+    rom.accept();
+  }
+  const core::ModalMotion base = modal_motion(m, 5);
+  const double h = 1e-5;
+  Eigen::MatrixXd Dfd(2, 4);
+  for (int c = 0; c < 4; ++c) {
+    core::ModalMotion a = base, b = base;
+    if (c < 2) {
+      a.q(c) += h;
+      b.q(c) -= h;
+    } else {
+      a.qdot(c - 2) += h * kU / kB;  // u = q' = (b/U) q̇ moves by h
+      b.qdot(c - 2) -= h * kU / kB;
+    }
+    const Eigen::VectorXd ya = rom.advance(a), yb = rom.advance(b);
+    Dfd.col(c) = (ya - yb) / (2 * h);
+  }
+  return Dfd;
 }
 
 }  // namespace
@@ -319,28 +320,8 @@ TEST(NormalwashArx, DirectTermMatchesCentralDifferencesOfAdvance) {
   EXPECT_NEAR(dt, kDs * kB / kU, 1e-15);
   rom.reset(fc, dt);
   const Motion m = sines(8, 0.5, 21);
-  auto motion = [&](int k) {
-    return core::ModalMotion{m.q.row(k).transpose(), m.qp.row(k).transpose() * (kU / kB), m.qpp.row(k).transpose() * 0.0};
-  };
-  for (int k = 0; k < 5; ++k) {
-    rom.advance(motion(k));
-    rom.accept();
-  }
-  const core::ModalMotion base = motion(5);
-  const double h = 1e-5;
-  Eigen::MatrixXd Dfd(2, 4);
-  for (int c = 0; c < 4; ++c) {
-    core::ModalMotion a = base, b = base;
-    if (c < 2) {
-      a.q(c) += h;
-      b.q(c) -= h;
-    } else {
-      a.qdot(c - 2) += h * kU / kB;  // u = q' = (b/U) q̇ moves by h
-      b.qdot(c - 2) -= h * kU / kB;
-    }
-    const Eigen::VectorXd ya = rom.advance(a), yb = rom.advance(b);
-    Dfd.col(c) = (ya - yb) / (2 * h);
-  }
+  const Eigen::MatrixXd Dfd = advance_central_differences(rom, m);
+  const core::ModalMotion base = modal_motion(m, 5);
   const Eigen::VectorXd y = rom.advance(base);
   const Eigen::MatrixXd D = rom.direct_term();
   const double err = (D - Dfd).cwiseAbs().maxCoeff() / D.cwiseAbs().maxCoeff();
@@ -358,7 +339,7 @@ TEST(NormalwashArx, DirectTermMatchesCentralDifferencesOfAdvance) {
   EXPECT_EQ(ft.dqddot.norm(), 0.0);
   // accept() commits the last advance (the base motion): the next step equals a free run.
   rom.accept();
-  const Eigen::VectorXd y6 = rom.advance(motion(6));
+  const Eigen::VectorXd y6 = rom.advance(modal_motion(m, 6));
   NormalwashArxRom fresh = reference_model();
   const Eigen::MatrixXd yrun = fresh.simulate(input_of(Motion{m.q.topRows(7), m.qp.topRows(7), m.qpp.topRows(7)}));
   EXPECT_LT((y6 - yrun.row(6).transpose()).norm(), 1e-13 * yrun.norm());
@@ -735,29 +716,9 @@ TEST(NormalwashArx, DirectTermWithProductsMatchesCentralDifferencesOfAdvance) {
   const core::FlightCondition fc{kU, 1.225, 0};
   rom.reset(fc, *rom.required_time_step(fc));
   const Motion m = sines(8, 0.5, 21);
-  auto motion = [&](int k) {
-    return core::ModalMotion{m.q.row(k).transpose(), m.qp.row(k).transpose() * (kU / kB), m.qpp.row(k).transpose() * 0.0};
-  };
-  for (int k = 0; k < 5; ++k) {
-    rom.advance(motion(k));
-    rom.accept();
-  }
-  const core::ModalMotion base = motion(5);
   ASSERT_GT(std::abs(m.qp(5, 1)), 1e-2);
-  const double h = 1e-5;
-  Eigen::MatrixXd Dfd(2, 4);
-  for (int c = 0; c < 4; ++c) {
-    core::ModalMotion a = base, b = base;
-    if (c < 2) {
-      a.q(c) += h;
-      b.q(c) -= h;
-    } else {
-      a.qdot(c - 2) += h * kU / kB;
-      b.qdot(c - 2) -= h * kU / kB;
-    }
-    const Eigen::VectorXd ya = rom.advance(a), yb = rom.advance(b);
-    Dfd.col(c) = (ya - yb) / (2 * h);
-  }
+  const Eigen::MatrixXd Dfd = advance_central_differences(rom, m);
+  const core::ModalMotion base = modal_motion(m, 5);
   const Eigen::VectorXd y = rom.advance(base);
   const Eigen::MatrixXd D = rom.direct_term();
   const double err = (D - Dfd).cwiseAbs().maxCoeff() / D.cwiseAbs().maxCoeff();
@@ -772,7 +733,7 @@ TEST(NormalwashArx, DirectTermWithProductsMatchesCentralDifferencesOfAdvance) {
   EXPECT_GT((D - Dxi).norm(), 0.01 * D.norm());
   // accept() then one more step equals a free run (the product features committed alike).
   rom.accept();
-  const Eigen::VectorXd y6 = rom.advance(motion(6));
+  const Eigen::VectorXd y6 = rom.advance(modal_motion(m, 6));
   NormalwashArxRom fresh = product_model(orthonormal(4, 4, 5), {1});
   const Eigen::MatrixXd yrun = fresh.simulate(input_of(Motion{m.q.topRows(7), m.qp.topRows(7), m.qpp.topRows(7)}));
   EXPECT_LT((y - yrun.row(5).transpose()).norm(), 1e-13 * yrun.norm());

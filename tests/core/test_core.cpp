@@ -9,6 +9,7 @@
 #include "core/h5.hpp"
 #include "core/jobs.hpp"
 #include "core/yaml.hpp"
+#include "error_of.hpp"
 
 using namespace aerorom::core;
 namespace fs = std::filesystem;
@@ -20,15 +21,7 @@ fs::path temp_dir() {
   fs::create_directories(d);
   return d;
 }
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using aerorom::test::error_of;
 }  // namespace
 
 TEST(Error, SuggestsClosestKey) {

@@ -26,6 +26,8 @@
 
 #include "core/error.hpp"
 #include "core/surface_kinematics.hpp"
+#include "error_of.hpp"
+#include "surface_lattice.hpp"
 
 using aerorom::core::InputError;
 using aerorom::core::SurfaceKinematics;
@@ -33,52 +35,13 @@ using aerorom::core::SurfaceKinematics;
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-// Displacement of a surface point (x, y) per unit modal coordinate of one mode.
-using ModeShape = std::function<Vec3(double x, double y)>;
-
-// An M x N lattice of panels on the rectangle [0, chord] x [0, span] (z = 0), panel p = i N + j,
-// corners as in cfd/uvlm.cpp, collocation point at the panel's 3/4 chord, mid-span.
-SurfaceKinematics lattice(int M, int N, double chord, double span, const std::vector<ModeShape>& modes, double b) {
-  const int n = M * N, nm = static_cast<int>(modes.size());
-  SurfaceKinematics k;
-  k.semichord = b;
-  k.diagonal1.resize(n, 3);
-  k.diagonal2.resize(n, 3);
-  k.diagonal1_modes.resize(3 * n, nm);
-  k.diagonal2_modes.resize(3 * n, nm);
-  k.collocation_modes.resize(3 * n, nm);
-  auto X = [&](int i) { return chord * i / M; };
-  auto Y = [&](int j) { return span * j / N; };
-  for (int i = 0; i < M; ++i)
-    for (int j = 0; j < N; ++j) {
-      const int p = i * N + j;
-      const Vec3 a(X(i), Y(j), 0), bb(X(i), Y(j + 1), 0), c(X(i + 1), Y(j + 1), 0), d(X(i + 1), Y(j), 0);
-      k.diagonal1.row(p) = (c - a).transpose();
-      k.diagonal2.row(p) = (bb - d).transpose();
-      const double xc = X(i) + 0.75 * (X(i + 1) - X(i)), yc = 0.5 * (Y(j) + Y(j + 1));
-      for (int m = 0; m < nm; ++m) {
-        const ModeShape& f = modes[static_cast<std::size_t>(m)];
-        k.diagonal1_modes.block(3 * p, m, 3, 1) = f(c.x(), c.y()) - f(a.x(), a.y());
-        k.diagonal2_modes.block(3 * p, m, 3, 1) = f(bb.x(), bb.y()) - f(d.x(), d.y());
-        k.collocation_modes.block(3 * p, m, 3, 1) = f(xc, yc);
-      }
-    }
-  return k;
-}
+using aerorom::test::error_of;
+using aerorom::test::ModeShape;
+using aerorom::test::surface_lattice;  // M x N panels on [0, chord] x [0, span] (z = 0)
 
 constexpr double kX0 = 0.25;  // pitch axis [m]
 const ModeShape kPitch = [](double x, double) { return Vec3(0, 0, -(x - kX0)); };  // nose up per unit θ
 const ModeShape kPlunge = [](double, double) { return Vec3(0, 0, 1); };         // up per unit h
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -87,7 +50,7 @@ std::string error_of(F&& f) {
 TEST(SurfaceKinematics, FlatPlatePitchAndPlungeExact) {
   const double b = 0.5;
   for (const auto& [M, N] : {std::pair{1, 1}, std::pair{2, 3}}) {
-    const SurfaceKinematics k = lattice(M, N, 1.0, 1.5, {kPitch, kPlunge}, b);
+    const SurfaceKinematics k = surface_lattice(M, N, 1.0, 1.5, b, {kPitch, kPlunge});
     ASSERT_NO_THROW(k.validate());
     EXPECT_EQ(k.n_panels(), M * N);
     EXPECT_EQ(k.n_modes(), 2);
@@ -122,7 +85,7 @@ TEST(SurfaceKinematics, JacobianMatchesCentralDifferences) {
   const ModeShape twist = [](double x, double y) { return Vec3(0.05 * y, 0.02 * x, -(x - kX0) * (1 + y)); };
   const ModeShape bend = [](double x, double y) { return Vec3(0.03 * x * y, -0.1 * y, 0.5 + y * y + 0.2 * x * y); };
   const ModeShape camber = [](double x, double) { return Vec3(0, 0, x * (1 - x)); };
-  SurfaceKinematics k = lattice(3, 2, 1.0, 1.2, {twist, bend, camber}, 0.5);
+  SurfaceKinematics k = surface_lattice(3, 2, 1.0, 1.2, 0.5, {twist, bend, camber});
   // A non-planar, skewed reference surface.
   for (int p = 0; p < k.n_panels(); ++p) {
     k.diagonal1.row(p) += 0.05 * Eigen::RowVector3d(U(gen), U(gen), U(gen));
@@ -166,7 +129,7 @@ TEST(SurfaceKinematics, JacobianMatchesCentralDifferences) {
 
 // Reference: the documented contract (InputError naming the array) for each kind of bad input.
 TEST(SurfaceKinematics, ValidateRejectsBadInputNamingTheArray) {
-  const SurfaceKinematics good = lattice(2, 2, 1.0, 1.0, {kPitch, kPlunge}, 0.5);
+  const SurfaceKinematics good = surface_lattice(2, 2, 1.0, 1.0, 0.5, {kPitch, kPlunge});
   ASSERT_NO_THROW(good.validate());
   auto expect_error = [&](const std::function<void(SurfaceKinematics&)>& damage, const std::string& needle) {
     SurfaceKinematics k = good;
