@@ -291,7 +291,14 @@ Plan plan_case(const RunArgs& a) {
     Stage tr{"train", {"train"}, {}, {o("arom.h5")}, record_stages};
     append(tr.args, train_records);
     append(tr.inputs, user_records);
-    append(tr.args, {"--model", rm->get_choice("model", {"arx", "narx", "volterra", "rfa"}, "arx"), "-o", o("arom.h5")});
+    const std::string model = rm->get_choice("model", {"arx", "narx", "poly_narx", "normalwash_arx", "volterra", "rfa"}, "arx");
+    append(tr.args, {"--model", model, "-o", o("arom.h5")});
+    if (model == "normalwash_arx") {  // its input map comes from the flow model the records were made on
+      if (flow.empty()) throw InputError("aero.rom at " + rm->where() + ": model normalwash_arx needs aero.flow (its surface kinematics)");
+      append(tr.args, {"--flow", flow});
+      tr.inputs.push_back(flow);
+      if (!modes_file.empty()) append(tr.args, {"--modes", modes_file});
+    }
     if (!valid_records.empty()) append(tr.args, {"--validation", valid_records.front()});
     if (rm->has("orders")) append(tr.args, {"--orders", join_ints(rm->required_doubles("orders", 2))});
     append(tr.args, extra_args(*rm));

@@ -129,3 +129,33 @@ TEST(RunPipeline, TrainingListPlansOneRecordStageEach) {
                                              "train", "validate", "flutter", "flutter-direct", "lco", "plots"};
   EXPECT_EQ(names, expected);
 }
+
+// The second example case (data/cases/hale_uvlm.yaml): cubic HALE ROM + a normalwash ARX trained
+// on UVLM records, the whole pipeline in one command (~18 s: a Slow suite). Reference: the direct
+// model of the same run (flutter-direct, p-k on the UVLM's Q(ik)) and seed 001 Fig. 13's trend
+// (LCO amplitude grows with speed above flutter). The ROM-ROM vs direct LCO amplitude check on
+// this pairing is CouplingHaleNonlinearValidationSlow (6 x 12 lattice, ≤ 0.33 %).
+TEST(RunPipelineSlow, HaleUvlmNormalwashCaseRunsToAnLcoBranch) {
+  const fs::path d = fresh_dir("hale_uvlm_case");
+  auto r = run_cli("--quiet run " + data("cases/hale_uvlm.yaml") + " -o " + (d / "out").string() + " --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double uf = j["results"]["flutter"]["flutter_speed"], uf_direct = j["results"]["flutter-direct"]["flutter_speed"];
+  std::printf("HALE + UVLM case: flutter ROM-ROM %.3f m/s, direct %.3f m/s (%+.2f %%); aero ROM validation max NRMSE %.4f\n", uf,
+              uf_direct, 100 * (uf / uf_direct - 1), j["results"]["aero_rom"]["max_nrmse"].get<double>());
+  EXPECT_NEAR(uf / uf_direct, 1.0, 0.01);                                // measured −0.02 %
+  EXPECT_LT(j["results"]["aero_rom"]["max_nrmse"].get<double>(), 0.01);  // unseen random record, measured 0.10 %
+  const nlohmann::json* lco = nullptr;
+  for (const auto& s : j["stages"])
+    if (s["name"] == "lco") lco = &s["summary"];
+  ASSERT_NE(lco, nullptr);
+  std::vector<std::pair<double, double>> up;  // (speed, tip amplitude) of the up-sweep's LCOs
+  for (const auto& p : (*lco)["points"])
+    if (p["direction"] == "up" && p["classification"] == "lco")
+      up.emplace_back(p["speed"].get<double>(), p["output_amplitude"]["tip_deflection"].get<double>());
+  ASSERT_GE(up.size(), 8u);  // measured 11 of 13 (30.0 and 30.5: still growing at 40 s, "irregular")
+  EXPECT_GT(up.front().first, uf);
+  for (std::size_t i = 1; i < up.size(); ++i) EXPECT_GT(up[i].second, up[i - 1].second) << "at " << up[i].first << " m/s";
+  for (const char* plot : {"lco_amplitude.png", "lco_time_histories.png", "vg_vf.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / "plots" / plot)) << plot;
+}
