@@ -25,8 +25,8 @@
 #include "core/error.hpp"
 #include "core/h5.hpp"
 #include "core/log.hpp"
-#include "../core/error_of.hpp"
-#include "../core/surface_lattice.hpp"
+#include "tests/core/error_of.hpp"
+#include "tests/core/surface_lattice.hpp"
 
 using namespace aerorom;
 using namespace aerorom::sysid;

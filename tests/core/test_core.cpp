@@ -9,7 +9,7 @@
 #include "core/h5.hpp"
 #include "core/jobs.hpp"
 #include "core/yaml.hpp"
-#include "error_of.hpp"
+#include "tests/core/error_of.hpp"
 
 using namespace aerorom::core;
 namespace fs = std::filesystem;

@@ -26,8 +26,8 @@
 
 #include "core/error.hpp"
 #include "core/surface_kinematics.hpp"
-#include "error_of.hpp"
-#include "surface_lattice.hpp"
+#include "tests/core/error_of.hpp"
+#include "tests/core/surface_lattice.hpp"
 
 using aerorom::core::InputError;
 using aerorom::core::SurfaceKinematics;
