@@ -66,6 +66,11 @@ NormalwashArxRom::NormalwashArxRom(SampleInfo info, core::SurfaceKinematics kine
   if (!info_.mode_labels.empty())
     core::require_size(static_cast<Eigen::Index>(info_.mode_labels.size()), kin_.n_modes(), "normalwash ARX: mode labels");
   w0_ = rest_normalwash(kin_);
+  const Eigen::MatrixXd& B0 = arx_.direct_term();
+  const Eigen::Index r = P_.cols(), np = P_.rows();
+  B0P_.resize(B0.rows(), np * static_cast<Eigen::Index>(1 + prod_.size()));
+  for (std::size_t i = 0; i <= prod_.size(); ++i)
+    B0P_.middleCols(np * static_cast<Eigen::Index>(i), np) = B0.middleCols(r * static_cast<Eigen::Index>(i), r) * P_.transpose();
   reset_state();
 }
 
@@ -121,10 +126,23 @@ void NormalwashArxRom::commit(const Eigen::VectorXd& u, const Eigen::VectorXd& y
 
 Eigen::MatrixXd NormalwashArxRom::direct_term() const {
   if (!same(last_u_, j_u_)) {
-    features(last_u_, &j_);
+    // B_0 ∂features/∂u without forming ∂ξ/∂u = Pᵀ ∂w/∂u: with B_0 = [B_ξ, B_1, …] over the
+    // feature blocks [ξ; q'_l ξ; …], it is (B_ξ Pᵀ + Σ_l q'_l B_l Pᵀ) ∂w/∂u + Σ_l (B_l ξ) e_{q'_l}ᵀ
+    // (n_out rows instead of r through the panel dimension).
+    const int nm = kin_.n_modes(), r = basis_size();
+    Eigen::MatrixXd C = B0P_.leftCols(kin_.n_panels());
+    for (std::size_t i = 0; i < prod_.size(); ++i)
+      C += last_u_(nm + prod_[i]) * B0P_.middleCols(kin_.n_panels() * static_cast<Eigen::Index>(i + 1), kin_.n_panels());
+    j_ = C * kin_.normalwash_jacobian(last_u_.head(nm), last_u_.tail(nm));
+    if (!prod_.empty()) {
+      const Eigen::VectorXd& f = cached_features(last_u_);
+      const Eigen::MatrixXd& B0 = arx_.direct_term();
+      for (std::size_t i = 0; i < prod_.size(); ++i)
+        j_.col(nm + prod_[i]) += B0.middleCols(r * static_cast<Eigen::Index>(i + 1), r) * f.head(r);
+    }
     j_u_ = last_u_;
   }
-  return arx_.direct_term() * j_;
+  return j_;
 }
 
 ArxRom NormalwashArxRom::linear_part() const {

@@ -74,7 +74,8 @@ class NormalwashArxRom : public DiscreteRom {
   // The coupling evaluates the same input several times per step (predict, direct_term, commit):
   // the features and their Jacobian at the last input they were computed for.
   mutable Eigen::VectorXd f_u_, f_, j_u_;
-  mutable Eigen::MatrixXd j_;
+  mutable Eigen::MatrixXd j_;  // direct term at j_u_
+  Eigen::MatrixXd B0P_;        // [B_ξ Pᵀ, B_1 Pᵀ, …]: the feed-through blocks mapped back to the panels
   const Eigen::VectorXd& cached_features(const Eigen::VectorXd& u) const;
 };
 

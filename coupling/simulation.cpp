@@ -113,6 +113,7 @@ StepReport newmark_step(const rom::StructuralRom& s, core::AeroModel& aero, doub
     // Strong: Newton on the coupled residual; the aero model redoes the same tentative step
     // at each iterate (its accepted state is untouched until accept()).
     Eigen::VectorXd da_prev;
+    core::Feedthrough ft;  // at the step's first iterate, kept for its later ones (header comment)
     for (int it = 0; it < o.max_iterations; ++it) {
       const core::ModalMotion m = motion(a);
       rep.gaf = aero.advance(m);
@@ -128,7 +129,7 @@ StepReport newmark_step(const rom::StructuralRom& s, core::AeroModel& aero, doub
         rep.converged = true;
         break;
       }
-      const core::Feedthrough ft = aero.feedthrough();
+      if (it == 0) ft = aero.feedthrough();
       const bool linear = s.terms.empty();
       if (cache && linear && cache->valid && ft.dq == cache->dq && ft.dqdot == cache->dqdot && ft.dqddot == cache->dqddot) {
         da_prev = -cache->lu.solve(R);

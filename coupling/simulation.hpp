@@ -16,7 +16,12 @@
 // added-mass terms of a flow solver are implicit, not lagged.
 //   Coupling::Strong — the aero model is advanced (tentatively) at every Newton iterate and the
 //     step is iterated to `tolerance` (seed 003 §2.2 Fig. 1, strongly coupled); for a linear aero
-//     ROM with exact feed-through this is one update plus one check.
+//     ROM with exact feed-through this is one update plus one check. The aero feed-through is
+//     taken at the step's first iterate and kept for its later iterates (the structural tangent
+//     is re-evaluated every iterate): a nonlinear aero ROM's feed-through moves little within one
+//     step against M (its q and q̇ parts enter the Jacobian scaled by βΔt², γΔt), the converged
+//     step is the same to `tolerance`, and the exact input map of the normalwash ARX is not
+//     differentiated at every iterate (its ROM-ROM step cost, bench/bench_coupling.cpp).
 //   Coupling::Weak — conventional serial staggered: the aero model is advanced once with the
 //     predicted motion q^P = q + Δt q̇ + Δt²/2 q̈, then the structure is solved with that Q
 //     (Newton only on g). First order in the coupling; kept for comparison with seed 003.
