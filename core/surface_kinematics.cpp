@@ -58,7 +58,10 @@ Eigen::MatrixXd SurfaceKinematics::normalwash_jacobian(const Eigen::VectorXd& q,
   require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
   const int n = n_panels(), nm = n_modes();
   const Eigen::VectorXd D1q = diagonal1_modes * q, D2q = diagonal2_modes * q, Vc = collocation_modes * qp;
-  Eigen::MatrixXd J(n, 2 * nm);
+  // Per panel, the 3-vectors whose dot products with a mode's D1, D2, Φc columns give J:
+  // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2, w = −rel · n; with g = ∂w/∂v,
+  // g · (dd1 × d2) = dd1 · (d2 × g) and g · (d1 × dd2) = dd2 · (g × d1); ∂w/∂q' = n · Φc / b.
+  Eigen::VectorXd E1(3 * n), E2(3 * n), Ec(3 * n);
   for (int p = 0; p < n; ++p) {
     const Vec3 d1 = diagonal1.row(p).transpose() + D1q.segment<3>(3 * p);
     const Vec3 d2 = diagonal2.row(p).transpose() + D2q.segment<3>(3 * p);
@@ -66,19 +69,19 @@ Eigen::MatrixXd SurfaceKinematics::normalwash_jacobian(const Eigen::VectorXd& q,
     const double len = v.norm();
     const Vec3 nrm = v / len;
     const Vec3 rel = Vec3::UnitX() - Vc.segment<3>(3 * p) / semichord;
-    // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2, w = −rel · n; with g = ∂w/∂v,
-    // g · (dd1 × d2) = dd1 · (d2 × g) and g · (d1 × dd2) = dd2 · (g × d1).
     const Vec3 g = -(rel - nrm * nrm.dot(rel)) / len;
-    const Vec3 e1 = d2.cross(g), e2 = g.cross(d1), c = nrm / semichord;
-    for (int m = 0; m < nm; ++m) {
-      double jq = 0, jr = 0;
-      for (int a = 0; a < 3; ++a) {
-        jq += e1(a) * diagonal1_modes(3 * p + a, m) + e2(a) * diagonal2_modes(3 * p + a, m);
-        jr += c(a) * collocation_modes(3 * p + a, m);
-      }
-      J(p, m) = jq;
-      J(p, nm + m) = jr;
-    }
+    E1.segment<3>(3 * p) = d2.cross(g);
+    E2.segment<3>(3 * p) = g.cross(d1);
+    Ec.segment<3>(3 * p) = nrm / semichord;
+  }
+  // Then per mode, contiguous columns: the three components of each panel summed.
+  Eigen::MatrixXd J(n, 2 * nm);
+  Eigen::VectorXd t(3 * n);
+  for (int m = 0; m < nm; ++m) {
+    t = diagonal1_modes.col(m).cwiseProduct(E1) + diagonal2_modes.col(m).cwiseProduct(E2);
+    J.col(m) = Eigen::Map<const Eigen::Matrix3Xd>(t.data(), 3, n).colwise().sum().transpose();
+    t = collocation_modes.col(m).cwiseProduct(Ec);
+    J.col(nm + m) = Eigen::Map<const Eigen::Matrix3Xd>(t.data(), 3, n).colwise().sum().transpose();
   }
   return J;
 }
