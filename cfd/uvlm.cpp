@@ -366,6 +366,8 @@ Eigen::VectorXd UvlmSolver::advance(const core::ModalMotion& mo) {
   wgam_new_.row(0) = gam_.tail(N).transpose();
   Eigen::MatrixXd vw = Eigen::MatrixXd::Zero(n, 3);  // wake-induced velocity at collocation (deforming)
   Eigen::VectorXd rhs(n);
+  wkin_.resize(n);
+  for (int k = 0; k < n; ++k) wkin_(k) = -(Vinf - Vec3(vc.row(k))).dot(Vec3(g.n.row(k))) / U_;
   if (fixed) {
     for (int r = 0; r < rows; ++r) wake_vec_.segment(static_cast<Eigen::Index>(r) * N, N) = wgam_new_.row(r).transpose();
     const Eigen::Index nw = static_cast<Eigen::Index>(rows) * N;

@@ -117,6 +117,10 @@ class UvlmSolver : public AeroSolver {
   // After advance(): panel loads per q∞ (M N x 3, [m²], row i*N + j), circulations (M N).
   const Eigen::MatrixXd& panel_loads() const { return loads_; }
   const Eigen::VectorXd& circulation() const { return gam_new_; }
+  // After advance(): the boundary condition's kinematic part per unit U at the collocation points,
+  // −(x̂ − v_surface/U) · n (M N, row i N + j; without the wake's induced velocity). For the fixed
+  // surface it equals surface_kinematics()->normalwash(q, q' = (b/U) q̇) (tests/cfd/test_uvlm.cpp).
+  const Eigen::VectorXd& kinematic_normalwash() const { return wkin_; }
   int wake_rows() const { return static_cast<int>(wgam_.rows()); }
   double chordwise_panel_length() const { return dx_; }
 
@@ -169,7 +173,7 @@ class UvlmSolver : public AeroSolver {
   int steps_ = 0;
   // tentative
   Eigen::MatrixXd wpts_new_, wgam_new_, loads_;
-  Eigen::VectorXd gam_new_;
+  Eigen::VectorXd gam_new_, wkin_;
   bool pending_ = false;
   // gaf_matrix() data, built on first use and shared by clones and copies
   struct LinearCache {

@@ -238,6 +238,33 @@ TEST(Uvlm, DeformingSurfaceAgreesWithFixedAtSmallAmplitude) {
   EXPECT_LT(emax / qmax, 0.01);
 }
 
+// Reference: the solver's own boundary condition. The normalwash ARX (aero_sysid/
+// normalwash_arx.hpp) rests on the fixed-surface UVLM being a linear system driven by
+// SurfaceKinematics::normalwash; this pins that map — sign, normal, collocation velocity, reduced
+// rate q' = (b/U) q̇ — to what advance() uses, at large displacements and rates (round-off only).
+// A deforming surface has no such map (nullopt).
+TEST(Uvlm, SurfaceKinematicsIsTheBoundaryCondition) {
+  UvlmSolver s = rect_wing(2.0, 4, 5, SpanSpacing::Cosine, 5);
+  const auto kin = s.surface_kinematics();
+  ASSERT_TRUE(kin.has_value());
+  EXPECT_EQ(kin->n_panels(), 4 * 5);
+  EXPECT_EQ(kin->semichord, s.reference_semichord());
+  const double U = 12;
+  s.reset({U, 1, 0}, *s.required_time_step({U, 1, 0}));
+  double worst = 0, scale = 0;
+  for (const auto& [q, qdot] : {std::pair{Eigen::Vector2d(0.3, 0.6), Eigen::Vector2d(-2.0, 5.0)},
+                                std::pair{Eigen::Vector2d(-0.5, -1.1), Eigen::Vector2d(1.0, -3.0)}}) {
+    s.advance({q, qdot, Eigen::VectorXd::Zero(2)});
+    const Eigen::VectorXd w = kin->normalwash(q, qdot * s.reference_semichord() / U);
+    worst = std::max(worst, (w - s.kinematic_normalwash()).cwiseAbs().maxCoeff());
+    scale = std::max(scale, w.cwiseAbs().maxCoeff());
+  }
+  std::printf("UVLM boundary condition vs SurfaceKinematics::normalwash: max difference %.2e (|w| up to %.2f)\n", worst, scale);
+  EXPECT_GT(scale, 0.3);  // a large-amplitude state (pitch 1.1 rad), not the linear range
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_FALSE(rect_wing(2.0, 4, 5, SpanSpacing::Cosine, 5, UvlmOptions::Surface::Deforming).surface_kinematics().has_value());
+}
+
 TEST(Uvlm, BadInputIsClear) {
   auto basis = aerorom::testing::rigid_wing(5, 4);
   WingGeometry w;
