@@ -224,12 +224,8 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       return std::make_unique<RfaRom>(ss, lags, info.mode_labels);
     }
     info.time_base = time_base_from_string(base);
-    // An ARX group (write_arx_group) with `n_in` input columns.
-    auto read_arx_group = [&](const std::string& g, const SampleInfo& si, Eigen::Index n_in) {
-      const int na = size_attr(f, g, "na", where), nb = size_attr(f, g, "nb", where);
-      const bool ft = f.attr_int(g, "feedthrough") != 0;
-      const std::string st = f.attr_string(g, "structure");
-      if (st != "diagonal" && st != "full") throw InputError(where + ": " + g + " structure must be diagonal or full, got " + st);
+    // The ARX lag matrices A_i (g/A, absent when na = 0) and B_j (g/B, `n_in` columns) of group g.
+    auto read_lags = [&](const std::string& g, int na, int nb, Eigen::Index n_in) {
       const Eigen::MatrixXd B = f.read_matrix(g + "/B");
       need(B, static_cast<Eigen::Index>(nb + 1) * no, n_in, (g + "/B").c_str());
       std::vector<Eigen::MatrixXd> A;
@@ -238,7 +234,16 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
         need(As, static_cast<Eigen::Index>(na) * no, no, (g + "/A").c_str());
         A = unstack(As, no, where + " " + g + "/A");
       }
-      return ArxRom(si, A, unstack(B, no, where + " " + g + "/B"), ft, st == "diagonal" ? ArxStructure::Diagonal : ArxStructure::Full);
+      return std::pair{A, unstack(B, no, where + " " + g + "/B")};
+    };
+    // An ARX group (write_arx_group) with `n_in` input columns.
+    auto read_arx_group = [&](const std::string& g, const SampleInfo& si, Eigen::Index n_in) {
+      const int na = size_attr(f, g, "na", where), nb = size_attr(f, g, "nb", where);
+      const bool ft = f.attr_int(g, "feedthrough") != 0;
+      const std::string st = f.attr_string(g, "structure");
+      if (st != "diagonal" && st != "full") throw InputError(where + ": " + g + " structure must be diagonal or full, got " + st);
+      auto [A, B] = read_lags(g, na, nb, n_in);
+      return ArxRom(si, std::move(A), std::move(B), ft, st == "diagonal" ? ArxStructure::Diagonal : ArxStructure::Full);
     };
     if (type == "arx") return std::make_unique<ArxRom>(read_arx_group("/arx", info, nu));
     if (type == "normalwash_arx") {
@@ -287,14 +292,7 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       const int na = size_attr(f, "/poly_narx", "na", where), nb = size_attr(f, "/poly_narx", "nb", where);
       const int L = size_attr(f, "/poly_narx", "nonlinear_lags", where);
       const int nm = size_attr(f, "/poly_narx", "n_monomials", where);
-      const Eigen::MatrixXd B = f.read_matrix("/poly_narx/B");
-      need(B, static_cast<Eigen::Index>(nb + 1) * no, nu, "/poly_narx/B");
-      std::vector<Eigen::MatrixXd> A;
-      if (na > 0) {
-        const Eigen::MatrixXd As = f.read_matrix("/poly_narx/A");
-        need(As, static_cast<Eigen::Index>(na) * no, no, "/poly_narx/A");
-        A = unstack(As, no, where + " /poly_narx/A");
-      }
+      auto [A, B] = read_lags("/poly_narx", na, nb, nu);
       const Eigen::VectorXd cv = f.read_vector("/poly_narx/inputs");
       const Eigen::MatrixXd Ed = f.read_matrix("/poly_narx/exponents");
       need(Ed, nm, cv.size(), "/poly_narx/exponents");
@@ -317,7 +315,7 @@ std::unique_ptr<AeroRom> read_aero_rom(const std::string& path) {
       }
       const Eigen::MatrixXd C = f.read_matrix("/poly_narx/C");
       need(C, no, static_cast<Eigen::Index>(L + 1) * nm, "/poly_narx/C");
-      return std::make_unique<PolyNarxRom>(info, A, unstack(B, no, where + " /poly_narx/B"),
+      return std::make_unique<PolyNarxRom>(info, std::move(A), std::move(B),
                                            f.attr_int("/poly_narx", "feedthrough") != 0, cols, E, L, C);
     }
     if (type == "volterra") {

@@ -13,6 +13,14 @@ using core::InputError;
 
 namespace {
 
+// q' = (b/U) q̇ enters the input map divided by the kinematics' b: the two must be the same b.
+void require_kinematics_semichord(double b, const core::SurfaceKinematics& kin, const std::string& whose) {
+  if (!(std::abs(b - kin.semichord) <= 1e-9 * kin.semichord))
+    throw InputError(fmt::format("normalwash ARX: {} semichord b = {} m differs from the surface kinematics' b = {} m; use "
+                                 "records and kinematics of the same flow model",
+                                 whose, b, kin.semichord));
+}
+
 SampleInfo checked_info(SampleInfo info, const core::SurfaceKinematics& kin) {
   if (info.time_base != TimeBase::Reduced)
     throw InputError("normalwash ARX: needs the reduced time base (its input map uses q' = (b/U) q̇)");
@@ -21,11 +29,7 @@ SampleInfo checked_info(SampleInfo info, const core::SurfaceKinematics& kin) {
                                  "train with --derivatives 1",
                                  info.input_derivatives));
   kin.validate();
-  if (!(std::abs(info.semichord - kin.semichord) <= 1e-9 * kin.semichord))
-    throw InputError(fmt::format("normalwash ARX: the reduced time's semichord b = {} m differs from the surface kinematics' "
-                                 "b = {} m (q' = (b/U) q̇ enters the input map); use records and kinematics of the same "
-                                 "flow model",
-                                 info.semichord, kin.semichord));
+  require_kinematics_semichord(info.semichord, kin, "the reduced time's");
   return info;
 }
 
@@ -171,10 +175,7 @@ void check_modal_data(const DataSet& d, const core::SurfaceKinematics& kin, cons
   if (d.input_derivatives != 1)
     throw InputError(fmt::format("normalwash ARX: {} data need inputs [q; q'] (input_derivatives 1), got {}", what,
                                  d.input_derivatives));
-  if (!(std::abs(d.semichord - kin.semichord) <= 1e-9 * kin.semichord))
-    throw InputError(fmt::format("normalwash ARX: the {} records' semichord b = {} m differs from the surface kinematics' "
-                                 "b = {} m; use records of the flow model the kinematics come from",
-                                 what, d.semichord, kin.semichord));
+  require_kinematics_semichord(d.semichord, kin, fmt::format("the {} records'", what));
   if (d.n_modes() != kin.n_modes())
     throw InputError(fmt::format("normalwash ARX: {} data have {} modes but the surface kinematics {}; use the flow model's "
                                  "own modes",
@@ -193,19 +194,27 @@ Eigen::MatrixXd normalwash_history(const Sequence& s, const core::SurfaceKinemat
   return W;
 }
 
-// The same records with the features [ξ; q'_l ξ …], ξ = Pᵀ (w − w0), as inputs.
-DataSet feature_data(const DataSet& d, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0, const Eigen::MatrixXd& P,
+// normalwash_history of every sequence of d.
+std::vector<Eigen::MatrixXd> normalwash_histories(const DataSet& d, const core::SurfaceKinematics& kin, const Eigen::VectorXd& w0) {
+  std::vector<Eigen::MatrixXd> W;
+  for (const auto& s : d.sequences) W.push_back(normalwash_history(s, kin, w0));
+  return W;
+}
+
+// The same records with the features [ξ; q'_l ξ …], ξ = Pᵀ (w − w0), as inputs; W: the
+// sequences' normalwash histories (normalwash_histories).
+DataSet feature_data(const DataSet& d, const std::vector<Eigen::MatrixXd>& W, int nm, const Eigen::MatrixXd& P,
                      const std::vector<int>& prod) {
   DataSet f = d;
   f.input_derivatives = 0;
   f.mode_labels.clear();
-  const int nm = kin.n_modes();
   for (std::size_t l = 0; l <= prod.size(); ++l)
     for (int i = 0; i < P.cols(); ++i)
       f.mode_labels.push_back(l == 0 ? "xi" + std::to_string(i + 1)
                                      : "qp" + std::to_string(prod[l - 1] + 1) + "_xi" + std::to_string(i + 1));
-  for (auto& s : f.sequences) {
-    const Eigen::MatrixXd X = normalwash_history(s, kin, w0) * P;
+  for (std::size_t i = 0; i < f.sequences.size(); ++i) {
+    Sequence& s = f.sequences[i];
+    const Eigen::MatrixXd X = W[i] * P;
     Eigen::MatrixXd F(X.rows(), P.cols() * static_cast<Eigen::Index>(1 + prod.size()));
     for (Eigen::Index k = 0; k < X.rows(); ++k)
       F.row(k) = with_products(X.row(k).transpose(), s.u.row(k).transpose(), nm, prod).transpose();
@@ -274,11 +283,9 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
     prod.clear();
   }
   // POD of the training normalwash: eigen-decomposition of the panel Gram matrix WᵀW.
+  const std::vector<Eigen::MatrixXd> Wt = normalwash_histories(train, kin, w0);
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(kin.n_panels(), kin.n_panels());
-  for (const auto& s : train.sequences) {
-    const Eigen::MatrixXd W = normalwash_history(s, kin, w0);
-    G.noalias() += W.transpose() * W;
-  }
+  for (const auto& W : Wt) G.noalias() += W.transpose() * W;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G);
   const Eigen::VectorXd lam = es.eigenvalues().reverse().cwiseMax(0.0);
   const double total = lam.sum();
@@ -294,7 +301,8 @@ NormalwashArxFit fit_normalwash_arx(const DataSet& train, const DataSet& validat
   fit.singular_values = lam.cwiseSqrt();
   fit.discarded_energy = (total - lam.head(r).sum()) / total;
   const Eigen::MatrixXd P = es.eigenvectors().rowwise().reverse().leftCols(r);
-  const DataSet ft = feature_data(train, kin, w0, P, prod), fv = feature_data(validation, kin, w0, P, prod);
+  const DataSet ft = feature_data(train, Wt, kin.n_modes(), P, prod),
+                fv = feature_data(validation, normalwash_histories(validation, kin, w0), kin.n_modes(), P, prod);
   // One candidate: fit it directly (an unstable or rank-deficient fit is then reported as such,
   // not as "no candidate"); several: the order search.
   const ArxOrderSearch& sr = o.search;

@@ -132,25 +132,42 @@ coupling::TimeHistory run(const std::shared_ptr<const core::AeroModel>& aero, co
   return coupling::simulate(s, *a, fc, kick, o);
 }
 
+// The direct run timed `reps` times (the baseline, mean) and the ROM-ROM run in the benchmark
+// loop; sets direct_s, rom_rom_s and ratio_vs_direct, both measured in this process. Returns the
+// last direct and ROM-ROM histories and whether every ROM-ROM run ended well with the direct
+// run's number of samples.
+struct DirectVsRom {
+  coupling::TimeHistory direct, rom;
+  bool rom_runs_complete = true;
+};
+template <typename Direct, typename Rom>
+DirectVsRom time_direct_vs_rom(benchmark::State& state, Direct&& direct, Rom&& rom, int reps = 1) {
+  DirectVsRom r;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < reps; ++i) r.direct = direct();
+  const double td = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+  double tr = 0;
+  long n = 0;
+  for (auto _ : state) {
+    const auto t1 = std::chrono::steady_clock::now();
+    r.rom = rom();
+    tr += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    r.rom_runs_complete = r.rom_runs_complete && r.rom.summary.ok() && r.rom.n_samples() == r.direct.n_samples();
+    benchmark::DoNotOptimize(r.rom);
+    ++n;
+  }
+  state.counters["direct_s"] = td;
+  state.counters["rom_rom_s"] = tr / static_cast<double>(n);
+  state.counters["ratio_vs_direct"] = td / (tr / static_cast<double>(n));
+  return r;
+}
+
 void CouplingHaleRomRom(benchmark::State& state) {
   const Hale& h = Hale::get();
   const double U = 30, T = 4;
   // Baseline: direct coupling with the strip-theory solver, same loop and step.
-  const auto t0 = std::chrono::steady_clock::now();
-  const int reps = 3;
-  for (int i = 0; i < reps; ++i) benchmark::DoNotOptimize(run(h.strip, h.s, h.fc, U, T, h.ds * h.b / U));
-  const double direct = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-  double rom = 0;
-  long n = 0;
-  for (auto _ : state) {
-    const auto t1 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(run(h.arx, h.s, h.fc, U, T, 0));
-    rom += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    ++n;
-  }
-  state.counters["direct_s"] = direct;
-  state.counters["rom_rom_s"] = rom / static_cast<double>(n);
-  state.counters["ratio_vs_direct"] = direct / (rom / static_cast<double>(n));
+  time_direct_vs_rom(
+      state, [&] { return run(h.strip, h.s, h.fc, U, T, h.ds * h.b / U); }, [&] { return run(h.arx, h.s, h.fc, U, T, 0); }, 3);
 }
 BENCHMARK(CouplingHaleRomRom)->Unit(benchmark::kMillisecond)->Iterations(5);
 
@@ -160,26 +177,11 @@ BENCHMARK(CouplingHaleRomRom)->Unit(benchmark::kMillisecond)->Iterations(5);
 void CouplingHaleUvlmRomRom(benchmark::State& state) {
   const HaleUvlm& h = HaleUvlm::get();
   const double U = h.fc.speed, T = 4;
-  const auto t0 = std::chrono::steady_clock::now();
-  const coupling::TimeHistory hd = run(h.uvlm, h.s, h.fc, U, T, 0);
-  const double direct = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  double rom = 0;
-  long n = 0;
-  bool rom_ok = true;
-  for (auto _ : state) {
-    const auto t1 = std::chrono::steady_clock::now();
-    const coupling::TimeHistory hr = run(h.arx, h.s, h.fc, U, T, 0);
-    rom += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    rom_ok = rom_ok && hr.summary.ok() && hr.n_samples() == hd.n_samples();
-    benchmark::DoNotOptimize(hr);
-    ++n;
-  }
+  const DirectVsRom r =
+      time_direct_vs_rom(state, [&] { return run(h.uvlm, h.s, h.fc, U, T, 0); }, [&] { return run(h.arx, h.s, h.fc, U, T, 0); });
   // Both runs completed the same number of steps (1 = yes).
-  state.counters["runs_complete"] = hd.summary.ok() && rom_ok ? 1 : 0;
-  state.counters["steps"] = hd.n_samples() - 1;
-  state.counters["direct_s"] = direct;
-  state.counters["rom_rom_s"] = rom / static_cast<double>(n);
-  state.counters["ratio_vs_direct"] = direct / (rom / static_cast<double>(n));
+  state.counters["runs_complete"] = r.direct.summary.ok() && r.rom_runs_complete ? 1 : 0;
+  state.counters["steps"] = r.direct.n_samples() - 1;
 }
 BENCHMARK(CouplingHaleUvlmRomRom)->Unit(benchmark::kMillisecond)->Iterations(20);
 
@@ -263,23 +265,11 @@ coupling::TimeHistory run_pulse(const std::shared_ptr<const core::AeroModel>& ae
 void CouplingHaleUvlmNormalwashRomRom(benchmark::State& state) {
   const HaleUvlmNw& h = HaleUvlmNw::get();
   const double T = 4;
-  const auto t0 = std::chrono::steady_clock::now();
-  const coupling::TimeHistory hd = run_pulse(h.uvlm, h.s, h.fc, T);
-  const double direct = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  double rom = 0;
-  long n = 0;
-  bool rom_ok = true;
-  coupling::TimeHistory hr;
-  for (auto _ : state) {
-    const auto t1 = std::chrono::steady_clock::now();
-    hr = run_pulse(h.nwarx, h.s, h.fc, T);
-    rom += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    rom_ok = rom_ok && hr.summary.ok() && hr.n_samples() == hd.n_samples();
-    benchmark::DoNotOptimize(hr);
-    ++n;
-  }
+  const DirectVsRom r =
+      time_direct_vs_rom(state, [&] { return run_pulse(h.uvlm, h.s, h.fc, T); }, [&] { return run_pulse(h.nwarx, h.s, h.fc, T); });
+  const coupling::TimeHistory &hd = r.direct, &hr = r.rom;
   // Both runs completed the same number of steps on the same time samples (1 = yes).
-  const bool same = hd.summary.ok() && rom_ok && (hr.time - hd.time).lpNorm<Eigen::Infinity>() < 1e-9;
+  const bool same = hd.summary.ok() && r.rom_runs_complete && (hr.time - hd.time).lpNorm<Eigen::Infinity>() < 1e-9;
   // amplitude_error: max over the moving modes of |q_rom − q_direct|_inf / |q_direct|_inf over the
   // run (1 when the runs do not match); the chord mode, at rest in both (|q| < 1e-9 q_peak), is skipped.
   double err = same ? 0.0 : 1.0, qpeak = 0;
@@ -296,9 +286,6 @@ void CouplingHaleUvlmNormalwashRomRom(benchmark::State& state) {
   state.counters["amplitude_error"] = err;
   state.counters["validation_nrmse"] = h.validation_nrmse;
   state.counters["pod_size"] = h.basis_size;
-  state.counters["direct_s"] = direct;
-  state.counters["rom_rom_s"] = rom / static_cast<double>(n);
-  state.counters["ratio_vs_direct"] = direct / (rom / static_cast<double>(n));
 }
 BENCHMARK(CouplingHaleUvlmNormalwashRomRom)->Unit(benchmark::kMillisecond)->Iterations(20);
 

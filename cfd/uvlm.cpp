@@ -366,13 +366,13 @@ Eigen::VectorXd UvlmSolver::advance(const core::ModalMotion& mo) {
   wgam_new_.row(0) = gam_.tail(N).transpose();
   Eigen::MatrixXd vw = Eigen::MatrixXd::Zero(n, 3);  // wake-induced velocity at collocation (deforming)
   Eigen::VectorXd rhs(n);
-  wkin_.resize(n);
-  for (int k = 0; k < n; ++k) wkin_(k) = -(Vinf - Vec3(vc.row(k))).dot(Vec3(g.n.row(k))) / U_;
+  bc_.resize(n);  // the boundary condition's kinematic part, −(V∞ − v_surface) · n [m/s]
+  for (int k = 0; k < n; ++k) bc_(k) = -(Vinf - Vec3(vc.row(k))).dot(Vec3(g.n.row(k)));
   if (fixed) {
     for (int r = 0; r < rows; ++r) wake_vec_.segment(static_cast<Eigen::Index>(r) * N, N) = wgam_new_.row(r).transpose();
     const Eigen::Index nw = static_cast<Eigen::Index>(rows) * N;
     const Eigen::VectorXd wn = wake_infl_.leftCols(nw) * wake_vec_.head(nw);
-    for (int k = 0; k < n; ++k) rhs(k) = -(Vinf - Vec3(vc.row(k))).dot(Vec3(g.n.row(k))) - wn(k);
+    rhs = bc_ - wn;
     gam_new_ = lu0_.solve(rhs);
   } else {
     // Convect the accepted wake corners, then attach row 0 to the current trailing edge.

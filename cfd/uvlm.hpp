@@ -120,7 +120,7 @@ class UvlmSolver : public AeroSolver {
   // After advance(): the boundary condition's kinematic part per unit U at the collocation points,
   // −(x̂ − v_surface/U) · n (M N, row i N + j; without the wake's induced velocity). For the fixed
   // surface it equals surface_kinematics()->normalwash(q, q' = (b/U) q̇) (tests/cfd/test_uvlm.cpp).
-  const Eigen::VectorXd& kinematic_normalwash() const { return wkin_; }
+  Eigen::VectorXd kinematic_normalwash() const { return bc_ / U_; }
   int wake_rows() const { return static_cast<int>(wgam_.rows()); }
   double chordwise_panel_length() const { return dx_; }
 
@@ -173,7 +173,7 @@ class UvlmSolver : public AeroSolver {
   int steps_ = 0;
   // tentative
   Eigen::MatrixXd wpts_new_, wgam_new_, loads_;
-  Eigen::VectorXd gam_new_, wkin_;
+  Eigen::VectorXd gam_new_, bc_;  // bc_: −(V∞ − v_surface) · n of the last advance() [m/s]
   bool pending_ = false;
   // gaf_matrix() data, built on first use and shared by clones and copies
   struct LinearCache {

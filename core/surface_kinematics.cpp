@@ -34,46 +34,47 @@ void SurfaceKinematics::validate() const {
   }
 }
 
-// Both functions run on every coupling iteration of a ROM-ROM step, so the displaced diagonals and
-// collocation velocities of all panels come from three matrix-vector products, and the per-panel
-// work is fixed-size.
+namespace {
+// Calls f(p, d1, d2, rel) for every panel p displaced to (q, q'): its diagonals d1, d2 and the
+// flow relative to its collocation point per unit U, rel = x̂ − Φc q'/b. The diagonals and
+// collocation velocities of all panels come from three matrix-vector products.
+template <typename F>
+void for_each_displaced_panel(const SurfaceKinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& qp, F&& f) {
+  require_size(q.size(), k.n_modes(), "surface kinematics: modal displacement q");
+  require_size(qp.size(), k.n_modes(), "surface kinematics: modal rate q'");
+  const Eigen::VectorXd D1q = k.diagonal1_modes * q, D2q = k.diagonal2_modes * q, Vc = k.collocation_modes * qp;
+  for (int p = 0; p < k.n_panels(); ++p)
+    f(p, Vec3(k.diagonal1.row(p).transpose() + D1q.segment<3>(3 * p)), Vec3(k.diagonal2.row(p).transpose() + D2q.segment<3>(3 * p)),
+      Vec3(Vec3::UnitX() - Vc.segment<3>(3 * p) / k.semichord));
+}
+}  // namespace
+
+// Both functions run on every coupling iteration of a ROM-ROM step: the per-panel work is
+// fixed-size.
 Eigen::VectorXd SurfaceKinematics::normalwash(const Eigen::VectorXd& q, const Eigen::VectorXd& qp) const {
-  require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
-  require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
-  const int n = n_panels();
-  const Eigen::VectorXd D1q = diagonal1_modes * q, D2q = diagonal2_modes * q, Vc = collocation_modes * qp;
-  Eigen::VectorXd w(n);
-  for (int p = 0; p < n; ++p) {
-    const Vec3 d1 = diagonal1.row(p).transpose() + D1q.segment<3>(3 * p);
-    const Vec3 d2 = diagonal2.row(p).transpose() + D2q.segment<3>(3 * p);
+  Eigen::VectorXd w(n_panels());
+  for_each_displaced_panel(*this, q, qp, [&](int p, const Vec3& d1, const Vec3& d2, const Vec3& rel) {
     const Vec3 v = d1.cross(d2);
-    const Vec3 rel = Vec3::UnitX() - Vc.segment<3>(3 * p) / semichord;
     w(p) = -rel.dot(v) / v.norm();  // a collapsed panel gives NaN: the coupling reports it as non-finite
-  }
+  });
   return w;
 }
 
 Eigen::MatrixXd SurfaceKinematics::normalwash_jacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp) const {
-  require_size(q.size(), n_modes(), "surface kinematics: modal displacement q");
-  require_size(qp.size(), n_modes(), "surface kinematics: modal rate q'");
   const int n = n_panels(), nm = n_modes();
-  const Eigen::VectorXd D1q = diagonal1_modes * q, D2q = diagonal2_modes * q, Vc = collocation_modes * qp;
   // Per panel, the 3-vectors whose dot products with a mode's D1, D2, Φc columns give J:
   // dn = (I − n nᵀ) dv / |v|, dv = dd1 × d2 + d1 × dd2, w = −rel · n; with g = ∂w/∂v,
   // g · (dd1 × d2) = dd1 · (d2 × g) and g · (d1 × dd2) = dd2 · (g × d1); ∂w/∂q' = n · Φc / b.
   Eigen::VectorXd E1(3 * n), E2(3 * n), Ec(3 * n);
-  for (int p = 0; p < n; ++p) {
-    const Vec3 d1 = diagonal1.row(p).transpose() + D1q.segment<3>(3 * p);
-    const Vec3 d2 = diagonal2.row(p).transpose() + D2q.segment<3>(3 * p);
+  for_each_displaced_panel(*this, q, qp, [&](int p, const Vec3& d1, const Vec3& d2, const Vec3& rel) {
     const Vec3 v = d1.cross(d2);
     const double len = v.norm();
     const Vec3 nrm = v / len;
-    const Vec3 rel = Vec3::UnitX() - Vc.segment<3>(3 * p) / semichord;
     const Vec3 g = -(rel - nrm * nrm.dot(rel)) / len;
     E1.segment<3>(3 * p) = d2.cross(g);
     E2.segment<3>(3 * p) = g.cross(d1);
     Ec.segment<3>(3 * p) = nrm / semichord;
-  }
+  });
   // Then per mode, contiguous columns: the three components of each panel summed.
   Eigen::MatrixXd J(n, 2 * nm);
   Eigen::VectorXd t(3 * n);
